@@ -161,6 +161,7 @@ import pandas as pd
 import pinocchio as pin
 
 from .._checks import positive_number
+from . import kernel
 from .model import DRIVE_AXLES, TYRE_NAMES, TruckModel, build_model, contact_jacobians
 from .parameters import DEFAULT_TYRE, TYRES, TruckParameters
 from .ring import RingTyre, ring_forces
@@ -173,6 +174,7 @@ OCCUPANTS = ("driver", "passenger")
 ENERGY_TERMS = ("drive", "drag", "rolling", "parasitic", "suspension_damping", "mount_damping",
                 "tyre_damping", "slip")
 DRIVE_TYRES = tuple(n for n in TYRE_NAMES if int(n[0]) in DRIVE_AXLES)
+ENGINES = ("compiled", "numpy")
 _NON_VIBRATING = ("frame_x", "frame_y", "frame_yaw", "trailer_yaw")
 
 _MODEL_CACHE: dict = {}
@@ -729,7 +731,8 @@ def simulate(profile, speed_kmh: float = 100.0, params: TruckParameters | None =
              drive: bool = True, approach_m: float | None = None, settle_s: float | None = None,
              max_settle_s: float | None = None, time_step: float | None = None,
              stop_speed_kmh: float | None = None, max_time_s: float | None = None,
-             keep_states: bool = False, record_every: int = 1, tyre: str | None = None) -> TruckResult:
+             keep_states: bool = False, record_every: int = 1, tyre: str | None = None,
+             engine: str = "compiled") -> TruckResult:
     """Run the truck over a two-track profile at constant cruise speed.
 
     Parameters
@@ -762,6 +765,10 @@ def simulate(profile, speed_kmh: float = 100.0, params: TruckParameters | None =
         enveloped by the tyre's tandem cams, :mod:`roadlib.truck.ring`), or
         the single contact point on the 0.25 m moving average
         (:mod:`roadlib.truck.tyre`). Default :data:`DEFAULT_TYRE`.
+    engine : {"compiled", "numpy"}
+        The time step outside Pinocchio as one compiled call per step
+        (:mod:`roadlib.truck.kernel`), or the numpy reference it is tested
+        against (the same arithmetic, about 5x slower).
 
     Returns
     -------
@@ -794,6 +801,8 @@ def simulate(profile, speed_kmh: float = 100.0, params: TruckParameters | None =
     tyre = DEFAULT_TYRE if tyre is None else tyre
     if tyre not in TYRES:
         raise ValueError(f"tyre must be one of {TYRES}, not {tyre!r}")
+    if engine not in ENGINES:
+        raise ValueError(f"engine must be one of {ENGINES}, not {engine!r}")
     tm = _get_model(p, tyre)
     dt = float(time_step if time_step is not None else p["simulation.time_step"])
     approach = float(approach_m if approach_m is not None else p["simulation.approach_length"])
@@ -897,80 +906,111 @@ def simulate(profile, speed_kmh: float = 100.0, params: TruckParameters | None =
     hdt = 0.5 * dt
     a_prev = np.zeros(nv)
     k = 0
+    compiled = engine == "compiled"
+    status = 0
+    if compiled:
+        kin = _KernelInputs(f, road, p, dt, V, drive, n_hubs, hub0, iy, iyaw, A_axle)
+        ve = v.copy()
+        a_prev_c = np.zeros(nv)
+        Qc = np.zeros(nv)
+        ctl = np.zeros(kernel.N_CTL)
+        ctl[kernel.CTL_INTEG] = integ
+        ctl[kernel.CTL_HUB] = t_hub
+        tw = np.zeros((kernel.N_TW, n))
+        ring_c = np.zeros((9, n))
+        if ring_on:
+            ring_c[:6] = ring
+        else:
+            ring_h = np.empty((1, 9, n))
+        F_c = np.zeros_like(f._F)
+        gv_c = np.zeros_like(f._F)
+        args_state = (ve, a_prev_c, Qc, ux, uy, ring_c, ctl, air_t, F_c, gv_c, tw,
+                      q_h, v_h, a_h, ap_h, fz_h, ux_h, uy_h, ctrl_h, clip_h, ring_h)
+        status = kernel.forces(q, ve, Qc, ux, uy, ring_c, ctl, F_c, gv_c, tw, *kin.forces_args)
     try:
+        if status:
+            raise IndexError("tyre position outside the road table")
         for k in range(n_max):
-            # forces at the velocity of t_k (the leapfrog state v is that of t_k - dt/2)
-            ve = v + hdt * a_prev
-            if ring_on:
-                r_ve = ring[3:] + hdt * ar_prev
-                Q, F, gv, fz, delta, slope, psi, rf = f.evaluate(q, ve, ux, uy, t_hub, steer, road,
-                                                                 (ring[0], ring[1], ring[2], *r_ve))
+            if compiled:
+                a = aba(model, data, q, ve, Qc)
+                status = kernel.advance(k, every, a, q, v, *args_state, *kin.advance_args, k == n_max - 1)
+                kr = k // every
+                vf = v[0]
+                delta_max = ctl[kernel.CTL_DMAX]
             else:
-                Q, F, gv, fz, delta, slope, psi, _ = f.evaluate(q, ve, ux, uy, t_hub, steer, road)
-            a = aba(model, data, q, ve, Q)
-            kr, rem = divmod(k, every)
-            if rem == 0:
-                q_h[kr] = q
-                v_h[kr] = ve
-                a_h[kr] = a
-                ap_h[kr] = a_prev
-                fz_h[kr] = fz
-                ux_h[kr] = ux
-                uy_h[kr] = uy
-                ctrl_h[kr, 0] = t_hub * n_hubs
-                ctrl_h[kr, 1] = steer
-            # tread deflections: slip velocities in the wheel plane, relaxation, friction limit
-            vx = gv[:n]
-            vxabs = np.abs(vx)
-            if ring_on:  # the longitudinal tread sits on the ring
-                ux = ux + (dt * -rf["slip_velocity"] - rate_x * np.abs(r_ve[0]) * ux)
-            else:
-                ux = ux + (dt * -gv[n:2 * n] - rate_x * vxabs * ux)
-            uy = uy + (dt * (psi * vx - gv[2 * n:3 * n]) - rate_y * vxabs * uy)
-            fxs = kx * ux
-            fys = ky * uy
-            fmag2 = fxs * fxs + fys * fys
-            lim = mu * fz
-            over = fmag2 > lim * lim
-            if over.any():
-                scale = np.where(over, lim / np.sqrt(np.where(over, fmag2, 1.0)), 1.0)
-                e_old = 0.5 * (kx * ux * ux + ky * uy * uy)
-                ux = ux * scale
-                uy = uy * scale
-                clip_h[kr] += (e_old - 0.5 * (kx * ux * ux + ky * uy * uy)).sum()
-            # advance the multibody state (leapfrog)
-            a_prev = a
-            v = v + dt * a
-            q = q + dt * v
-            if ring_on:  # and the rings, on the same half steps
+                # forces at the velocity of t_k (the leapfrog state v is that of t_k - dt/2)
+                ve = v + hdt * a_prev
+                if ring_on:
+                    r_ve = ring[3:] + hdt * ar_prev
+                    Q, F, gv, fz, delta, slope, psi, rf = f.evaluate(q, ve, ux, uy, t_hub, steer, road,
+                                                                     (ring[0], ring[1], ring[2], *r_ve))
+                else:
+                    Q, F, gv, fz, delta, slope, psi, _ = f.evaluate(q, ve, ux, uy, t_hub, steer, road)
+                a = aba(model, data, q, ve, Q)
+                kr, rem = divmod(k, every)
                 if rem == 0:
-                    ring_h[kr, :6] = ring
-                    ring_h[kr, 6:] = ar_prev
-                ar_prev = rf["acceleration"]
-                ring[3:] += dt * ar_prev
-                gw = G_wheel @ v
-                ring[0] += dt * (ring[3] - gw[:n])
-                ring[1] += dt * (ring[4] - gw[n:2 * n])
-                ring[2] += dt * (ring[5] - gw[2 * n:])
-            # controllers
-            vf = v[0]
-            if drive:
-                err = V - vf
-                integ += Ki * err * dt
-                f_cmd = integ + Kp * err
-                omega = v[hub0]
-                f_lim = P_max / max(omega * R, 1e-3)
-                if f_cmd > f_lim:
-                    f_cmd = f_lim
-                    integ = min(integ, f_lim)
-                elif f_cmd < 0.0:
-                    f_cmd = 0.0
-                    integ = max(integ, 0.0)
-                t_hub = f_cmd * R / n_hubs
-            steer = 2.0 * wb * (-q[iy] / L_look - q[iyaw]) / L_look
-            steer = min(max(steer, -max_steer), max_steer)
-            air = (A_axle @ fz) <= 0.0
-            air_t = (air_t + dt) * air
+                    q_h[kr] = q
+                    v_h[kr] = ve
+                    a_h[kr] = a
+                    ap_h[kr] = a_prev
+                    fz_h[kr] = fz
+                    ux_h[kr] = ux
+                    uy_h[kr] = uy
+                    ctrl_h[kr, 0] = t_hub * n_hubs
+                    ctrl_h[kr, 1] = steer
+                # tread deflections: slip velocities in the wheel plane, relaxation, friction limit
+                vx = gv[:n]
+                vxabs = np.abs(vx)
+                if ring_on:  # the longitudinal tread sits on the ring
+                    ux = ux + (dt * -rf["slip_velocity"] - rate_x * np.abs(r_ve[0]) * ux)
+                else:
+                    ux = ux + (dt * -gv[n:2 * n] - rate_x * vxabs * ux)
+                uy = uy + (dt * (psi * vx - gv[2 * n:3 * n]) - rate_y * vxabs * uy)
+                fxs = kx * ux
+                fys = ky * uy
+                fmag2 = fxs * fxs + fys * fys
+                lim = mu * fz
+                over = fmag2 > lim * lim
+                if over.any():
+                    scale = np.where(over, lim / np.sqrt(np.where(over, fmag2, 1.0)), 1.0)
+                    e_old = 0.5 * (kx * ux * ux + ky * uy * uy)
+                    ux = ux * scale
+                    uy = uy * scale
+                    clip_h[kr] += (e_old - 0.5 * (kx * ux * ux + ky * uy * uy)).sum()
+                # advance the multibody state (leapfrog)
+                a_prev = a
+                v = v + dt * a
+                q = q + dt * v
+                if ring_on:  # and the rings, on the same half steps
+                    if rem == 0:
+                        ring_h[kr, :6] = ring
+                        ring_h[kr, 6:] = ar_prev
+                    ar_prev = rf["acceleration"]
+                    ring[3:] += dt * ar_prev
+                    gw = G_wheel @ v
+                    ring[0] += dt * (ring[3] - gw[:n])
+                    ring[1] += dt * (ring[4] - gw[n:2 * n])
+                    ring[2] += dt * (ring[5] - gw[2 * n:])
+                # controllers
+                vf = v[0]
+                if drive:
+                    err = V - vf
+                    integ += Ki * err * dt
+                    f_cmd = integ + Kp * err
+                    omega = v[hub0]
+                    f_lim = P_max / max(omega * R, 1e-3)
+                    if f_cmd > f_lim:
+                        f_cmd = f_lim
+                        integ = min(integ, f_lim)
+                    elif f_cmd < 0.0:
+                        f_cmd = 0.0
+                        integ = max(integ, 0.0)
+                    t_hub = f_cmd * R / n_hubs
+                steer = 2.0 * wb * (-q[iy] / L_look - q[iyaw]) / L_look
+                steer = min(max(steer, -max_steer), max_steer)
+                air = (A_axle @ fz) <= 0.0
+                air_t = (air_t + dt) * air
+                delta_max = delta.max()
             if k % 25 == 0:
                 if not (np.isfinite(v).all() and np.isfinite(q).all()):
                     raise _Fail("non-finite state (numerical divergence)")
@@ -978,8 +1018,9 @@ def simulate(profile, speed_kmh: float = 100.0, params: TruckParameters | None =
                 if dev.max() > 0.5 or np.abs(v[vib]).max() > 20.0:
                     worst = tm.dof_names[int(vib_pos[np.argmax(dev)])]
                     raise _Fail(f"runaway motion of {worst} (|dq| > 0.5 or |v| > 20)")
-                if delta.max() > max_compression:
-                    raise _Fail(f"tyre {TYRE_NAMES[int(np.argmax(delta))]} compressed by more than "
+                if delta_max > max_compression:
+                    worst = int(ctl[kernel.CTL_DARG]) if compiled else int(np.argmax(delta))
+                    raise _Fail(f"tyre {TYRE_NAMES[worst]} compressed by more than "
                                 f"{max_compression:g} m (bottomed out)")
                 if air_t.max() > airborne_limit:
                     raise _Fail(f"axle {int(np.argmax(air_t)) + 1} off the ground for more than "
@@ -996,6 +1037,8 @@ def simulate(profile, speed_kmh: float = 100.0, params: TruckParameters | None =
                     if np.abs(v_h[max(kr - 125 // every, 0):kr + 1][:, vib]).max() < 5e-3:
                         end_step = kr + 1
                         break
+            if status:  # the kernel's forces of the next step read outside the road table
+                raise IndexError("tyre position outside the road table")
         else:
             end_step = n_rec
     except (_Fail, IndexError) as exc:
@@ -1012,10 +1055,56 @@ def simulate(profile, speed_kmh: float = 100.0, params: TruckParameters | None =
                               ctrl_h, clip_h, wall, name, every, ring_h[:end_step] if ring_on else None)
     if keep_states:
         result.info["states"] = dict(q=q_h[:end_step], v=v_h[:end_step], a=a_h[:end_step], q_op=f.q_op.copy(),
-                                     model=tm, forces=f, road=road)
+                                     ux=ux_h[:end_step], uy=uy_h[:end_step], model=tm, forces=f, road=road)
         if ring_on:  # per sample: u_x, u_z, phi, v_x, v_z, omega (leapfrog), accelerations of the step before
             result.info["states"]["ring"] = ring_h[:end_step]
     return result
+
+
+class _KernelInputs:
+    """The constant arguments of :func:`roadlib.truck.kernel.forces` and ``advance`` for one run."""
+
+    def __init__(self, f, road, p, dt, V, drive, n_hubs, hub0, iy, iyaw, A_axle):
+        n = f.n
+        par = np.zeros(kernel.N_PAR)
+        par[kernel.DT], par[kernel.HDT] = dt, 0.5 * dt
+        par[kernel.K_T], par[kernel.C_T], par[kernel.R_OFF] = f.k, f.c, f.r_off
+        par[kernel.KX], par[kernel.KY], par[kernel.MU], par[kernel.CR], par[kernel.R] = f.kx, f.ky, f.mu, f.cr, f.R
+        par[kernel.DRAG], par[kernel.CAB_SHARE], par[kernel.F_PAR] = f.drag_coef, f.cab_share, f.f_par
+        par[kernel.RATE_X], par[kernel.RATE_Y] = dt / f.sigx, dt / f.sigy
+        par[kernel.V], par[kernel.KI], par[kernel.KP] = V, p["cruise.integral_gain"], p["cruise.proportional_gain"]
+        par[kernel.P_MAX] = p["cruise.max_power"]
+        par[kernel.WB], par[kernel.L_LOOK] = p["steering.wheelbase"], p["steering.lookahead_distance"]
+        par[kernel.MAX_STEER] = p["steering.max_steer"]
+        par[kernel.X0], par[kernel.INV_DX] = road.x0, road.inv_dx
+        par[kernel.SEAT_STOP_K], par[kernel.STOP_SLOPE] = f.seat_stop_k, f.stop_slope
+        if f.ring:
+            rt = f.rt
+            if (rt.free_radius - rt.rolling_radius, rt.rolling_radius, rt.rolling_resistance) != (f.r_off, f.R, f.cr):
+                raise AssertionError("ring tyre and truck disagree on radii or rolling resistance")
+            par[kernel.KSX], par[kernel.CSX] = rt.sidewall_x_stiffness, rt.sidewall_x_damping
+            par[kernel.KSZ], par[kernel.CSZ] = rt.sidewall_z_stiffness, rt.sidewall_z_damping
+            par[kernel.KST], par[kernel.CST] = rt.sidewall_torsion_stiffness, rt.sidewall_torsion_damping
+            par[kernel.KRES], par[kernel.CRES] = rt.residual_stiffness, rt.residual_damping
+            par[kernel.KXS] = rt.slip_stiffness / rt.relaxation_length
+            par[kernel.M_RING], par[kernel.J_RING], par[kernel.GRAVITY] = rt.ring_mass, rt.ring_spin_inertia, rt.gravity
+            road3 = np.vstack([road.spline_a, road.spline_b, road.spline_c])
+        else:
+            road3 = np.vstack([road.height, road.dheight, road.slope])
+        ipar = np.zeros(kernel.N_IPAR, dtype=np.intp)
+        ipar[kernel.I_N], ipar[kernel.I_DRAG], ipar[kernel.I_HUB0] = n, f.i_drag, hub0
+        ipar[kernel.I_IY], ipar[kernel.I_IYAW], ipar[kernel.I_RING] = iy, iyaw, int(f.ring)
+        ipar[kernel.I_DRIVE], ipar[kernel.I_NTAB], ipar[kernel.I_NHUBS] = int(drive), road.n, n_hubs
+        c = np.ascontiguousarray
+        G_wheel = np.vstack([f.G[:n], f.G[3 * n:4 * n], f.G[4 * n:5 * n]])
+        sp_data, sp_idx, sp_ptr, first = kernel.sparse_bundle([f.G, f.Gt, f.Gpos, f.K_eff, f.C, f.B_stop, G_wheel])
+        ipar[kernel.I_ROW0:] = first
+        head = (par, ipar, c(f.drive_hubs, dtype=np.intp), c(f.track_offset, dtype=np.intp), c(f.front, dtype=float),
+                sp_data, sp_idx, sp_ptr)
+        tail = (c(f.p0), c(f.q_op), c(f.b_eff), c(f.d_stop), c(f.gap, dtype=float), c(f.stop_d), c(f.stop_f),
+                c(f.stop_c, dtype=float), c(road3))
+        self.forces_args = head + tail
+        self.advance_args = head + (c(A_axle, dtype=float),) + tail
 
 
 class _Fail(Exception):

@@ -1,0 +1,328 @@
+"""The truck's time step outside Pinocchio, compiled with Numba.
+
+:func:`roadlib.truck.simulate` spends each 1 ms step in two places: Pinocchio's
+articulated-body algorithm (``pin.aba``, about 11 us for the 45-DoF tree) and
+everything around it: the tyre, drag, spring, damper and end-stop forces, the
+tread and ring updates, the leapfrog, the controllers. Written with numpy on
+22-element arrays that second part costs about 100 us a step in call
+overhead alone. :func:`advance` does all of it in one compiled call, with the
+same arithmetic, in the same order, as the numpy reference
+(``_Forces.evaluate`` and ``ring_forces``, kept for the steady state, the
+tyre rig and the tests that hold this kernel to them).
+
+The step is split around ``pin.aba``::
+
+    status = forces(...)                  # forces of step 0
+    for k in range(n):
+        a = pin.aba(model, data, q, ve, Q)
+        status = advance(k, a, ...)       # record k, step to k + 1, forces of k + 1
+
+Arrays are updated in place. Scalars travel in ``par`` (float) and ``ipar``
+(int), indexed by the constants below; per-tyre work rows in ``tw`` (see
+``TW_*``); the controller state in ``ctl`` (``CTL_*``).
+"""
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+# par: float scalars
+DT, HDT, K_T, C_T, R_OFF, KX, KY, MU, CR, R, DRAG, CAB_SHARE, F_PAR, RATE_X, RATE_Y, V, KI, KP, P_MAX, \
+    WB, L_LOOK, MAX_STEER, X0, INV_DX, KSX, CSX, KSZ, CSZ, KST, CST, KRES, CRES, KXS, M_RING, J_RING, \
+    GRAVITY, SEAT_STOP_K, STOP_SLOPE = range(38)
+N_PAR = 38
+# ipar: integers
+I_N, I_DRAG, I_HUB0, I_IY, I_IYAW, I_RING, I_DRIVE, I_NTAB, I_NHUBS = range(9)
+I_ROW0 = 9  # ipar[I_ROW0 + m]: first bundle row of matrix m, m = 0 ... N_MAT (one past the last)
+N_IPAR = I_ROW0 + 8
+# sparse: matrices in the CSR bundle (rows of matrix m are sp_ptr[SP_ROWS[m]:...])
+M_G, M_GT, M_GPOS, M_K, M_C, M_BSTOP, M_GWHEEL = range(7)
+N_MAT = 7
+# tw: per-tyre work rows
+TW_FZ, TW_DELTA, TW_SLOPE, TW_PSI, TW_SLIP, TW_AX, TW_AZ, TW_AOM, TW_VX, TW_VZ, TW_OM = range(11)
+N_TW = 11
+# ctl: controller state and step summary
+CTL_INTEG, CTL_HUB, CTL_STEER, CTL_DMAX, CTL_DARG = range(5)
+N_CTL = 5
+
+
+def sparse_bundle(matrices):
+    """Pack dense matrices into one CSR bundle ``(data, indices, indptr)`` and their first rows.
+
+    The nonzeros of each row keep their column order, so a product over the
+    bundle adds the same terms in the same order as the dense loop (the
+    zeros it skips add exact zeros).
+    """
+    data, indices, indptr, first = [], [], [0], [0]
+    for A in matrices:
+        for row in np.asarray(A, float):
+            nz = np.flatnonzero(row)
+            data.append(row[nz])
+            indices.append(nz)
+            indptr.append(indptr[-1] + nz.size)
+        first.append(len(indptr) - 1)
+    return (np.concatenate(data), np.concatenate(indices).astype(np.intp), np.asarray(indptr, np.intp),
+            np.asarray(first, np.intp))
+
+
+@njit(cache=True)
+def _matvec(m, sp_data, sp_idx, sp_ptr, ipar, x, out):
+    """out = A_m x for matrix m of the sparse bundle."""
+    r0 = ipar[I_ROW0 + m]
+    for i in range(ipar[I_ROW0 + m + 1] - r0):
+        s = 0.0
+        for p in range(sp_ptr[r0 + i], sp_ptr[r0 + i + 1]):
+            s += sp_data[p] * x[sp_idx[p]]
+        out[i] = s
+
+
+@njit(cache=True)
+def _sign(x):
+    return 1.0 if x > 0.0 else (-1.0 if x < 0.0 else 0.0)
+
+
+@njit(cache=True)
+def forces(q, ve, Q, ux, uy, ring, ctl, F, gv, tw, par, ipar, drive_hubs, track_offset, front,
+           sp_data, sp_idx, sp_ptr, p0, q_op, b_eff, d_stop, gap, stop_d, stop_f, stop_c, road3):
+    """Generalised forces ``Q`` at (q, ve) and the contact quantities in ``tw``.
+
+    Returns 0, or 1 when a tyre reads outside the road table (nothing is then
+    meaningful). ``ring`` rows 0-5 are the ring states (displacements of t_k,
+    leapfrog velocities of t_k - dt/2), rows 6-8 the ring accelerations of the
+    step before; the ring velocities of t_k go to ``tw[TW_VX:TW_OM + 1]``.
+    """
+    n = ipar[I_N]
+    nv = q.shape[0]
+    ring_on = ipar[I_RING] == 1
+    dq = np.empty(nv)
+    for j in range(nv):
+        dq[j] = q[j] - q_op[j]
+    pos = np.empty(3 * n)
+    _matvec(M_GPOS, sp_data, sp_idx, sp_ptr, ipar, dq, pos)
+    for i in range(3 * n):
+        pos[i] += p0[i]
+    _matvec(M_G, sp_data, sp_idx, sp_ptr, ipar, ve, gv)
+    x0 = par[X0]
+    inv_dx = par[INV_DX]
+    ntab = ipar[I_NTAB]
+    steer = ctl[CTL_STEER]
+    R_ = par[R]
+    for i in range(n):
+        psi = pos[2 * n + i] + front[i] * steer
+        tw[TW_PSI, i] = psi
+        fy_t = par[KY] * uy[i]
+        if ring_on:
+            hdt = par[HDT]
+            r_vx = ring[3, i] + hdt * ring[6, i]
+            r_vz = ring[4, i] + hdt * ring[7, i]
+            r_om = ring[5, i] + hdt * ring[8, i]
+            tw[TW_VX, i] = r_vx
+            tw[TW_VZ, i] = r_vz
+            tw[TW_OM, i] = r_om
+            # quadratic B-spline of the enveloped road (tyre.smooth_lookup)
+            fpos = (pos[i] + ring[0, i] - x0) * inv_dx + 0.5
+            if not (0.0 <= fpos < ntab - 1):
+                return 1
+            ii = int(fpos)
+            t = fpos - ii
+            j = ii + track_offset[i]
+            b = road3[1, j]
+            c = road3[2, j]
+            h = road3[0, j] + t * (b + t * c)
+            s = (b + 2.0 * c * t) * inv_dx
+            # ring_forces
+            wvx = gv[i]
+            wvz = gv[3 * n + i]
+            wom = gv[4 * n + i]
+            fsx = -par[KSX] * ring[0, i] - par[CSX] * (r_vx - wvx)
+            fsz = -par[KSZ] * ring[1, i] - par[CSZ] * (r_vz - wvz)
+            tsw = -par[KST] * ring[2, i] - par[CST] * (r_om - wom)
+            d = h - (pos[n + i] + ring[1, i]) + par[R_OFF]
+            rate = s * r_vx - r_vz
+            fc = 0.0
+            if d > 0.0:
+                fc = max(par[KRES] * d + par[CRES] * rate, 0.0)
+            fxs = par[KXS] * ux[i]
+            m_rr = par[CR] * fc * R_ * _sign(r_om)
+            tw[TW_AX, i] = (fsx + fxs - s * fc) / par[M_RING]
+            tw[TW_AZ, i] = (fsz + fc) / par[M_RING]
+            tw[TW_AOM, i] = (tsw - R_ * fxs - m_rr) / par[J_RING]
+            tw[TW_SLIP, i] = r_vx - R_ * r_om
+            tw[TW_FZ, i] = fc
+            tw[TW_SLOPE, i] = s
+            tw[TW_DELTA, i] = h - pos[n + i] + par[R_OFF]
+            F[i] = -fsx - fy_t * psi
+            F[n + i] = 0.0
+            F[2 * n + i] = fy_t + (fxs - s * fc) * psi
+            F[3 * n + i] = -fsz - par[M_RING] * par[GRAVITY]
+            F[4 * n + i] = -tsw
+        else:
+            # linear interpolation of the moving-average road (RoadTable.lookup)
+            fpos = (pos[i] - x0) * inv_dx
+            if not (0.0 <= fpos < ntab - 1):
+                return 1
+            ii = int(fpos)
+            w = fpos - ii
+            j = ii + track_offset[i]
+            h = road3[0, j] + w * road3[1, j]
+            s = road3[2, j]
+            delta = h - pos[n + i] + par[R_OFF]
+            fz = 0.0
+            if delta > 0.0:
+                fz = max(par[K_T] * delta + par[C_T] * (s * gv[i] - gv[3 * n + i]), 0.0)
+            tw[TW_FZ, i] = fz
+            tw[TW_DELTA, i] = delta
+            tw[TW_SLOPE, i] = s
+            fxs = par[KX] * ux[i]
+            fx_t = -s * fz
+            F[i] = fx_t - fy_t * psi
+            F[n + i] = fxs
+            F[2 * n + i] = fy_t + (fx_t + fxs) * psi
+            F[3 * n + i] = fz
+            F[4 * n + i] = -par[CR] * R_ * fz * _sign(gv[4 * n + i])
+    # drag and parasitic rows; springs, dampers, end stops (_Forces._finish)
+    idr = ipar[I_DRAG]
+    v0 = ve[0]
+    drag = par[DRAG] * v0 * abs(v0)
+    F[idr] = -par[CAB_SHARE] * drag
+    F[idr + 1] = -(1.0 - par[CAB_SHARE]) * drag
+    for i in range(idr + 2, F.shape[0]):
+        F[i] = -par[F_PAR] * _sign(gv[i])
+    kq = np.empty(nv)
+    cv = np.empty(nv)
+    _matvec(M_GT, sp_data, sp_idx, sp_ptr, ipar, F, Q)
+    _matvec(M_K, sp_data, sp_idx, sp_ptr, ipar, q, kq)
+    _matvec(M_C, sp_data, sp_idx, sp_ptr, ipar, ve, cv)
+    for j in range(nv):
+        Q[j] = Q[j] + b_eff[j] - kq[j] - cv[j]
+    for h_ in drive_hubs:
+        Q[h_] += ctl[CTL_HUB]
+    ns = d_stop.shape[0]
+    d = np.empty(ns)
+    _matvec(M_BSTOP, sp_data, sp_idx, sp_ptr, ipar, q, d)
+    engaged = False
+    for r in range(ns):
+        d[r] -= d_stop[r]
+        if abs(d[r]) - gap[r] > 0.0:
+            engaged = True
+    if engaged:
+        rate = np.empty(ns)
+        _matvec(M_BSTOP, sp_data, sp_idx, sp_ptr, ipar, ve, rate)
+        last = stop_d.shape[0] - 1
+        for r in range(ns):
+            excess = max(abs(d[r]) - gap[r], 0.0)
+            if excess > 0.0:
+                sg = _sign(d[r])
+                if r < 12:
+                    elastic = np.interp(excess, stop_d, stop_f) + max(excess - stop_d[last], 0.0) * par[STOP_SLOPE]
+                else:
+                    elastic = par[SEAT_STOP_K] * excess
+                force = max(elastic + stop_c[r] * sg * rate[r], 0.0)
+                row = ipar[I_ROW0 + M_BSTOP] + r
+                for p in range(sp_ptr[row], sp_ptr[row + 1]):
+                    Q[sp_idx[p]] -= sp_data[p] * (sg * force)
+    return 0
+
+
+@njit(cache=True)
+def advance(k, every, a, q, v, ve, a_prev, Q, ux, uy, ring, ctl, air_t, F, gv, tw,
+            q_h, v_h, a_h, ap_h, fz_h, ux_h, uy_h, ctrl_h, clip_h, ring_h,
+            par, ipar, drive_hubs, track_offset, front, sp_data, sp_idx, sp_ptr, A_axle,
+            p0, q_op, b_eff, d_stop, gap, stop_d, stop_f, stop_c, road3, last):
+    """Record step ``k`` (accelerations ``a`` from ``pin.aba``), advance to k + 1.
+
+    Unless ``last``, ends with the forces of step k + 1 (:func:`forces`, whose
+    status it returns). ``ctl[CTL_DMAX]`` keeps step k's largest tyre
+    compression (and its tyre, ``CTL_DARG``) for the
+    caller's checks.
+    """
+    n = ipar[I_N]
+    nv = q.shape[0]
+    ring_on = ipar[I_RING] == 1
+    dt = par[DT]
+    kr = k // every
+    if k % every == 0:
+        for j in range(nv):
+            q_h[kr, j] = q[j]
+            v_h[kr, j] = ve[j]
+            a_h[kr, j] = a[j]
+            ap_h[kr, j] = a_prev[j]
+        for i in range(n):
+            fz_h[kr, i] = tw[TW_FZ, i]
+            ux_h[kr, i] = ux[i]
+            uy_h[kr, i] = uy[i]
+        ctrl_h[kr, 0] = ctl[CTL_HUB] * ipar[I_NHUBS]
+        ctrl_h[kr, 1] = ctl[CTL_STEER]
+        if ring_on:
+            for r in range(9):
+                for i in range(n):
+                    ring_h[kr, r, i] = ring[r, i]
+    # tread deflections: slip velocities in the wheel plane, relaxation, friction limit
+    kx, ky, mu = par[KX], par[KY], par[MU]
+    clip = 0.0
+    dmax = -np.inf
+    for i in range(n):
+        vxabs = abs(gv[i])
+        if ring_on:  # the longitudinal tread sits on the ring
+            ux[i] = ux[i] + (dt * -tw[TW_SLIP, i] - par[RATE_X] * abs(tw[TW_VX, i]) * ux[i])
+        else:
+            ux[i] = ux[i] + (dt * -gv[n + i] - par[RATE_X] * vxabs * ux[i])
+        uy[i] = uy[i] + (dt * (tw[TW_PSI, i] * gv[i] - gv[2 * n + i]) - par[RATE_Y] * vxabs * uy[i])
+        fxs = kx * ux[i]
+        fys = ky * uy[i]
+        fmag2 = fxs * fxs + fys * fys
+        lim = mu * tw[TW_FZ, i]
+        if fmag2 > lim * lim:
+            scale = lim / np.sqrt(fmag2)
+            e_old = 0.5 * (kx * ux[i] * ux[i] + ky * uy[i] * uy[i])
+            ux[i] = ux[i] * scale
+            uy[i] = uy[i] * scale
+            clip += e_old - 0.5 * (kx * ux[i] * ux[i] + ky * uy[i] * uy[i])
+        if tw[TW_DELTA, i] > dmax:
+            dmax = tw[TW_DELTA, i]
+            ctl[CTL_DARG] = i
+    clip_h[kr] += clip
+    ctl[CTL_DMAX] = dmax
+    # leapfrog
+    for j in range(nv):
+        a_prev[j] = a[j]
+        v[j] = v[j] + dt * a[j]
+        q[j] = q[j] + dt * v[j]
+    if ring_on:  # the rings, on the same half steps
+        gw = np.empty(3 * n)
+        _matvec(M_GWHEEL, sp_data, sp_idx, sp_ptr, ipar, v, gw)
+        for i in range(n):
+            for r in range(3):
+                ring[6 + r, i] = tw[TW_AX + r, i]
+                ring[3 + r, i] += dt * ring[6 + r, i]
+                ring[r, i] += dt * (ring[3 + r, i] - gw[r * n + i])
+    # cruise control and steering
+    vf = v[0]
+    if ipar[I_DRIVE] == 1:
+        err = par[V] - vf
+        integ = ctl[CTL_INTEG] + par[KI] * err * dt
+        f_cmd = integ + par[KP] * err
+        f_lim = par[P_MAX] / max(v[ipar[I_HUB0]] * par[R], 1e-3)
+        if f_cmd > f_lim:
+            f_cmd = f_lim
+            integ = min(integ, f_lim)
+        elif f_cmd < 0.0:
+            f_cmd = 0.0
+            integ = max(integ, 0.0)
+        ctl[CTL_INTEG] = integ
+        ctl[CTL_HUB] = f_cmd * par[R] / ipar[I_NHUBS]
+    wb, L = par[WB], par[L_LOOK]
+    steer = 2.0 * wb * (-q[ipar[I_IY]] / L - q[ipar[I_IYAW]]) / L
+    ctl[CTL_STEER] = min(max(steer, -par[MAX_STEER]), par[MAX_STEER])
+    for ax in range(A_axle.shape[0]):
+        load = 0.0
+        for i in range(n):
+            load += A_axle[ax, i] * tw[TW_FZ, i]
+        air_t[ax] = (air_t[ax] + dt) if load <= 0.0 else 0.0
+    if last:
+        return 0
+    hdt = par[HDT]
+    for j in range(nv):
+        ve[j] = v[j] + hdt * a_prev[j]
+    return forces(q, ve, Q, ux, uy, ring, ctl, F, gv, tw, par, ipar, drive_hubs, track_offset, front,
+                  sp_data, sp_idx, sp_ptr, p0, q_op, b_eff, d_stop, gap, stop_d, stop_f, stop_c, road3)

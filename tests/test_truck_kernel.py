@@ -1,0 +1,99 @@
+"""The compiled time step (roadlib.truck.kernel) against the numpy reference.
+
+The two engines share the model and the linearisation but none of the per-step
+code: the reference is ``_Forces.evaluate`` / ``ring_forces`` with numpy, the
+kernel is its own loop code. Agreement at rounding level over whole runs that
+pass through lift-off, friction clipping and the end stops is the check.
+"""
+import numpy as np
+import pytest
+
+import roadlib
+from roadlib.truck import TruckParameters, kernel
+from roadlib.truck.simulate import TruckSimulationError, simulate
+
+from test_truck import iso8608_profile
+
+
+@pytest.fixture(scope="module")
+def params():
+    return TruckParameters()
+
+
+def _bump():
+    x = np.arange(0, 60, 0.025)
+    return roadlib.Profile(np.where((x > 15) & (x < 16), 0.10, 0.0), 0.5 * np.sin(x) * 0.004, dx=0.025,
+                           name="bump")
+
+
+def _assert_runs_agree(a, b):
+    assert len(a.time) == len(b.time)
+    fa, fb = a.tyre_normal_forces.to_numpy(), b.tyre_normal_forces.to_numpy()
+    # forces of ~40 kN: 1e-6 N is ten orders below them and eight below the figure tolerances
+    np.testing.assert_allclose(fa, fb, rtol=0, atol=1e-6)
+    for col in a.signals.columns:
+        x, y = a.signals[col].to_numpy(), b.signals[col].to_numpy()
+        scale = max(np.abs(y).max(), 1e-3)
+        assert np.abs(x - y).max() <= 1e-9 * scale, col
+
+
+@pytest.mark.parametrize("tyre", ["ring", "point"])
+def test_compiled_step_matches_the_numpy_reference_through_lift_off_and_end_stops(params, tyre):
+    prof = _bump()
+    ref = simulate(prof, params=params, tyre=tyre, engine="numpy", keep_states=True)
+    fast = simulate(prof, params=params, tyre=tyre, keep_states=True)
+    # the run exercises the rarely taken branches: a front tyre off the road (its tread
+    # clipped to zero force) and a suspension side in its bump stop
+    assert (ref.tyre_normal_forces["1L"] == 0).any()
+    st = ref.info["states"]
+    f = st["forces"]
+    excess = np.abs(st["q"] @ f.B_stop.T - f.d_stop) - f.gap
+    assert excess.max() > 0.0
+    _assert_runs_agree(fast, ref)
+    np.testing.assert_allclose(fast.info["states"]["q"], st["q"], rtol=0, atol=1e-9)
+
+
+def test_compiled_step_matches_on_a_rough_road_with_sparse_recording(params):
+    prof = iso8608_profile(120.0, 40e-6, seed=3)
+    ref = simulate(prof, params=params, engine="numpy", record_every=4)
+    fast = simulate(prof, params=params, record_every=4)
+    _assert_runs_agree(fast, ref)
+    e_ref, e_fast = ref.energy_terms(), fast.energy_terms()
+    for term in e_ref.index:
+        assert e_fast[term] == pytest.approx(e_ref[term], rel=1e-9, abs=1e-6)
+
+
+def test_compiled_step_fails_where_the_reference_fails(params):
+    x = np.arange(0, 80, 0.025)
+    wall = roadlib.Profile(np.where(x > 20, 0.8, 0.0), dx=0.025, name="wall")
+    errors = []
+    for engine in ("numpy", "compiled"):
+        with pytest.raises(TruckSimulationError) as info:
+            simulate(wall, params=params, engine=engine)
+        errors.append(info.value)
+    assert errors[0].reason == errors[1].reason
+    assert errors[0].time == errors[1].time
+    with pytest.raises(ValueError, match="engine"):
+        simulate(wall, params=params, engine="fortran")
+
+
+def test_sparse_bundle_products_equal_dense_products():
+    rng = np.random.default_rng(0)
+    mats = []
+    for shape in [(7, 5), (5, 7), (3, 5)]:
+        A = rng.normal(size=shape)
+        A[rng.random(shape) < 0.6] = 0.0
+        mats.append(A)
+    mats[2][1] = 0.0  # an empty row
+    data, idx, ptr, first = kernel.sparse_bundle(mats)
+    assert list(first) == [0, 7, 12, 15]
+    assert data.size == sum(np.count_nonzero(A) for A in mats)
+    ipar = np.zeros(kernel.N_IPAR, dtype=np.intp)
+    ipar[kernel.I_ROW0:kernel.I_ROW0 + 4] = first
+    for m, A in enumerate(mats):
+        x = rng.normal(size=A.shape[1])
+        out = np.full(A.shape[0], np.nan)
+        kernel._matvec(m, data, idx, ptr, ipar, x, out)
+        # summed in the same order as a plain loop over the row
+        expect = [sum(float(a) * float(b) for a, b in zip(row, x)) for row in A]
+        np.testing.assert_allclose(out, expect, rtol=1e-15, atol=1e-15)
