@@ -29,18 +29,18 @@ from numba import njit
 # par: float scalars
 DT, HDT, K_T, C_T, R_OFF, KX, KY, MU, CR, R, DRAG, CAB_SHARE, F_PAR, RATE_X, RATE_Y, V, KI, KP, P_MAX, \
     WB, L_LOOK, MAX_STEER, X0, INV_DX, KSX, CSX, KSZ, CSZ, KST, CST, KRES, CRES, KXS, M_RING, J_RING, \
-    GRAVITY, SEAT_STOP_K, STOP_SLOPE = range(38)
-N_PAR = 38
+    GRAVITY, SEAT_STOP_K, STOP_SLOPE, INV_SIGX = range(39)
+N_PAR = 39
 # ipar: integers
-I_N, I_DRAG, I_HUB0, I_IY, I_IYAW, I_RING, I_DRIVE, I_NTAB, I_NHUBS = range(9)
-I_ROW0 = 9  # ipar[I_ROW0 + m]: first bundle row of matrix m, m = 0 ... N_MAT (one past the last)
+I_N, I_DRAG, I_HUB0, I_IY, I_IYAW, I_RING, I_DRIVE, I_NTAB, I_NHUBS, I_KEEP_RING = range(10)
+I_ROW0 = 10  # ipar[I_ROW0 + m]: first bundle row of matrix m, m = 0 ... N_MAT (one past the last)
 N_IPAR = I_ROW0 + 8
 # sparse: matrices in the CSR bundle (rows of matrix m are sp_ptr[SP_ROWS[m]:...])
 M_G, M_GT, M_GPOS, M_K, M_C, M_BSTOP, M_GWHEEL = range(7)
 N_MAT = 7
 # tw: per-tyre work rows
-TW_FZ, TW_DELTA, TW_SLOPE, TW_PSI, TW_SLIP, TW_AX, TW_AZ, TW_AOM, TW_VX, TW_VZ, TW_OM = range(11)
-N_TW = 11
+TW_FZ, TW_DELTA, TW_SLOPE, TW_PSI, TW_SLIP, TW_AX, TW_AZ, TW_AOM, TW_VX, TW_VZ, TW_OM, TW_RES, TW_MRR = range(13)
+N_TW = 13
 # ctl: controller state and step summary
 CTL_INTEG, CTL_HUB, CTL_STEER, CTL_DMAX, CTL_DARG = range(5)
 N_CTL = 5
@@ -148,6 +148,8 @@ def forces(q, ve, Q, ux, uy, ring, ctl, F, gv, tw, par, ipar, drive_hubs, track_
             tw[TW_AZ, i] = (fsz + fc) / par[M_RING]
             tw[TW_AOM, i] = (tsw - R_ * fxs - m_rr) / par[J_RING]
             tw[TW_SLIP, i] = r_vx - R_ * r_om
+            tw[TW_RES, i] = d
+            tw[TW_MRR, i] = m_rr
             tw[TW_FZ, i] = fc
             tw[TW_SLOPE, i] = s
             tw[TW_DELTA, i] = h - pos[n + i] + par[R_OFF]
@@ -225,8 +227,52 @@ def forces(q, ve, Q, ux, uy, ring, ctl, F, gv, tw, par, ipar, drive_hubs, track_
 
 
 @njit(cache=True)
+def ring_terms(a, v, ux, ring, gv, tw, par, ipar, sp_data, sp_idx, sp_ptr, out):
+    """The ring tyres' energies and powers at step k, as ``simulate._ring_terms`` books them.
+
+    ``out``: ring kinetic energy (leapfrog velocities), elastic energy of
+    sidewalls and residual springs, power of their dampers, of the rolling
+    moments and of the tread slip (forces of t_k times mid-step velocities),
+    sum of u_z, sum of m v_x (velocities of t_k). Called before the step's
+    update: ``v`` and ``ring[3:6]`` are the leapfrog velocities of t_k - dt/2,
+    ``a`` and ``tw[TW_AX:TW_AOM + 1]`` the accelerations of t_k.
+    """
+    n = ipar[I_N]
+    hdt = par[HDT]
+    nv = v.shape[0]
+    v_mid = np.empty(nv)
+    for j in range(nv):
+        v_mid[j] = v[j] + hdt * a[j]
+    gm = np.empty(3 * n)
+    _matvec(M_GWHEEL, sp_data, sp_idx, sp_ptr, ipar, v_mid, gm)
+    m, J = par[M_RING], par[J_RING]
+    ke = el = damp = roll = slip = uz = mvx = 0.0
+    for i in range(n):
+        vx, vz, om = ring[3, i], ring[4, i], ring[5, i]
+        mx = vx + hdt * tw[TW_AX, i]
+        mz = vz + hdt * tw[TW_AZ, i]
+        mom = om + hdt * tw[TW_AOM, i]
+        d = tw[TW_RES, i]
+        res = max(d, 0.0)
+        ke += 0.5 * (m * (vx * vx + vz * vz) + J * om * om)
+        el += 0.5 * (par[KSX] * ring[0, i] ** 2 + par[KSZ] * ring[1, i] ** 2 + par[KST] * ring[2, i] ** 2
+                     + par[KRES] * res * res)
+        p = (par[CSX] * (tw[TW_VX, i] - gv[i]) * (mx - gm[i])
+             + par[CSZ] * (tw[TW_VZ, i] - gv[3 * n + i]) * (mz - gm[n + i])
+             + par[CST] * (tw[TW_OM, i] - gv[4 * n + i]) * (mom - gm[2 * n + i]))
+        if d > 0.0:
+            p += (tw[TW_FZ, i] - par[KRES] * d) * (tw[TW_SLOPE, i] * mx - mz)
+        damp += p
+        roll += tw[TW_MRR, i] * mom
+        slip += abs(tw[TW_VX, i]) * par[KX] * par[INV_SIGX] * ux[i] * ux[i]
+        uz += ring[1, i]
+        mvx += m * tw[TW_VX, i]
+    out[0], out[1], out[2], out[3], out[4], out[5], out[6] = ke, el, damp, roll, slip, uz, mvx
+
+
+@njit(cache=True)
 def advance(k, every, a, q, v, ve, a_prev, Q, ux, uy, ring, ctl, air_t, F, gv, tw,
-            q_h, v_h, a_h, ap_h, fz_h, ux_h, uy_h, ctrl_h, clip_h, ring_h,
+            q_h, v_h, a_h, ap_h, fz_h, ux_h, uy_h, ctrl_h, clip_h, ring_h, ring_terms_h,
             par, ipar, drive_hubs, track_offset, front, sp_data, sp_idx, sp_ptr, A_axle,
             p0, q_op, b_eff, d_stop, gap, stop_d, stop_f, stop_c, road3, last):
     """Record step ``k`` (accelerations ``a`` from ``pin.aba``), advance to k + 1.
@@ -234,7 +280,9 @@ def advance(k, every, a, q, v, ve, a_prev, Q, ux, uy, ring, ctl, air_t, F, gv, t
     Unless ``last``, ends with the forces of step k + 1 (:func:`forces`, whose
     status it returns). ``ctl[CTL_DMAX]`` keeps step k's largest tyre
     compression (and its tyre, ``CTL_DARG``) for the
-    caller's checks.
+    caller's checks. With the ring tyre, ``ring_terms_h`` gets the ring's
+    energy terms of each recorded step (:func:`ring_terms`); ``ring_h`` its
+    states, if ``ipar[I_KEEP_RING]``.
     """
     n = ipar[I_N]
     nv = q.shape[0]
@@ -254,9 +302,11 @@ def advance(k, every, a, q, v, ve, a_prev, Q, ux, uy, ring, ctl, air_t, F, gv, t
         ctrl_h[kr, 0] = ctl[CTL_HUB] * ipar[I_NHUBS]
         ctrl_h[kr, 1] = ctl[CTL_STEER]
         if ring_on:
-            for r in range(9):
-                for i in range(n):
-                    ring_h[kr, r, i] = ring[r, i]
+            if ipar[I_KEEP_RING] == 1:
+                for r in range(9):
+                    for i in range(n):
+                        ring_h[kr, r, i] = ring[r, i]
+            ring_terms(a, v, ux, ring, gv, tw, par, ipar, sp_data, sp_idx, sp_ptr, ring_terms_h[kr])
     # tread deflections: slip velocities in the wheel plane, relaxation, friction limit
     kx, ky, mu = par[KX], par[KY], par[MU]
     clip = 0.0

@@ -909,7 +909,7 @@ def simulate(profile, speed_kmh: float = 100.0, params: TruckParameters | None =
     compiled = engine == "compiled"
     status = 0
     if compiled:
-        kin = _KernelInputs(f, road, p, dt, V, drive, n_hubs, hub0, iy, iyaw, A_axle)
+        kin = _KernelInputs(f, road, p, dt, V, drive, n_hubs, hub0, iy, iyaw, A_axle, keep_states)
         ve = v.copy()
         a_prev_c = np.zeros(nv)
         Qc = np.zeros(nv)
@@ -918,14 +918,15 @@ def simulate(profile, speed_kmh: float = 100.0, params: TruckParameters | None =
         ctl[kernel.CTL_HUB] = t_hub
         tw = np.zeros((kernel.N_TW, n))
         ring_c = np.zeros((9, n))
+        ring_terms_h = np.empty((n_rec if ring_on else 1, 7))
         if ring_on:
             ring_c[:6] = ring
-        else:
+        if not (ring_on and keep_states):  # the ring's energy terms are booked by the kernel
             ring_h = np.empty((1, 9, n))
         F_c = np.zeros_like(f._F)
         gv_c = np.zeros_like(f._F)
         args_state = (ve, a_prev_c, Qc, ux, uy, ring_c, ctl, air_t, F_c, gv_c, tw,
-                      q_h, v_h, a_h, ap_h, fz_h, ux_h, uy_h, ctrl_h, clip_h, ring_h)
+                      q_h, v_h, a_h, ap_h, fz_h, ux_h, uy_h, ctrl_h, clip_h, ring_h, ring_terms_h)
         status = kernel.forces(q, ve, Qc, ux, uy, ring_c, ctl, F_c, gv_c, tw, *kin.forces_args)
     try:
         if status:
@@ -1051,8 +1052,11 @@ def simulate(profile, speed_kmh: float = 100.0, params: TruckParameters | None =
         raise TruckSimulationError(reason, t, x_front, name) from None
     wall = _time.perf_counter() - wall0
     _check_suspension_travel(f, q_h[:end_step], dt * every, ix, name)
+    ring_in = None
+    if ring_on:  # the compiled step booked the ring's energy terms itself
+        ring_in = ring_terms_h[:end_step] if compiled else ring_h[:end_step]
     result = _assemble_result(tm, f, road, ss, profile, speed_kmh, dt, end_step, q_h, v_h, a_h, ap_h, fz_h, ux_h, uy_h,
-                              ctrl_h, clip_h, wall, name, every, ring_h[:end_step] if ring_on else None)
+                              ctrl_h, clip_h, wall, name, every, ring_in)
     if keep_states:
         result.info["states"] = dict(q=q_h[:end_step], v=v_h[:end_step], a=a_h[:end_step], q_op=f.q_op.copy(),
                                      ux=ux_h[:end_step], uy=uy_h[:end_step], model=tm, forces=f, road=road)
@@ -1064,7 +1068,7 @@ def simulate(profile, speed_kmh: float = 100.0, params: TruckParameters | None =
 class _KernelInputs:
     """The constant arguments of :func:`roadlib.truck.kernel.forces` and ``advance`` for one run."""
 
-    def __init__(self, f, road, p, dt, V, drive, n_hubs, hub0, iy, iyaw, A_axle):
+    def __init__(self, f, road, p, dt, V, drive, n_hubs, hub0, iy, iyaw, A_axle, keep_ring):
         n = f.n
         par = np.zeros(kernel.N_PAR)
         par[kernel.DT], par[kernel.HDT] = dt, 0.5 * dt
@@ -1078,6 +1082,7 @@ class _KernelInputs:
         par[kernel.MAX_STEER] = p["steering.max_steer"]
         par[kernel.X0], par[kernel.INV_DX] = road.x0, road.inv_dx
         par[kernel.SEAT_STOP_K], par[kernel.STOP_SLOPE] = f.seat_stop_k, f.stop_slope
+        par[kernel.INV_SIGX] = 1.0 / f.sigx
         if f.ring:
             rt = f.rt
             if (rt.free_radius - rt.rolling_radius, rt.rolling_radius, rt.rolling_resistance) != (f.r_off, f.R, f.cr):
@@ -1095,6 +1100,7 @@ class _KernelInputs:
         ipar[kernel.I_N], ipar[kernel.I_DRAG], ipar[kernel.I_HUB0] = n, f.i_drag, hub0
         ipar[kernel.I_IY], ipar[kernel.I_IYAW], ipar[kernel.I_RING] = iy, iyaw, int(f.ring)
         ipar[kernel.I_DRIVE], ipar[kernel.I_NTAB], ipar[kernel.I_NHUBS] = int(drive), road.n, n_hubs
+        ipar[kernel.I_KEEP_RING] = int(keep_ring)
         c = np.ascontiguousarray
         G_wheel = np.vstack([f.G[:n], f.G[3 * n:4 * n], f.G[4 * n:5 * n]])
         sp_data, sp_idx, sp_ptr, first = kernel.sparse_bundle([f.G, f.Gt, f.Gpos, f.K_eff, f.C, f.B_stop, G_wheel])
@@ -1301,7 +1307,8 @@ def _assemble_result(tm, f, road, ss, profile, speed_kmh, dt, N, q_h, v_h, a_h, 
         h, slope = road.lookup(pos[:, :n], f.track_offset[None, :])
         delta = h - pos[:, n:2 * n] + f.r_off
     else:
-        ring = _ring_terms(f, road, dt, pos, gv, gm, ux_h[:N], ring)
+        if ring.ndim == 3:  # recorded ring states (numpy engine): book their terms
+            ring = _ring_terms(f, road, dt, pos, gv, gm, ux_h[:N], ring)
     for nm, value in _powers(tm, f, dt, q, v, v_mid, gv, gm, fz_h[:N], ux_h[:N], uy_h[:N], total_torque,
                              clip_h[:N] / every, delta, slope, ring).items():
         sig[f"power_{nm}"] = value
