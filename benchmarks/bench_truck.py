@@ -1,12 +1,19 @@
 """Speed of the truck model: one 1 km run at 100 km/h, and a batch on all cores.
 
-Prints, for each tyre model (the rigid ring and the point tyre), the wall
-time of a 1 km run (36 s on the profile plus approach and exit) and its
-real-time factor on one core; then the throughput of a batch of runs (the
-default tyre) spread over worker processes, with the implied time of the
-article's 270-profile study. Usage::
+Prints, for each tyre model (the rigid ring and the point tyre) and each
+engine (the compiled time step, ``engine="compiled"``, and the numpy
+reference it replaced, ``engine="numpy"``, measured in the same run), the
+wall time of a 1 km run (36 s on the profile plus approach and exit), the
+time in its time loop, and the real-time factors on one core; then the
+throughput of a batch of runs (the default tyre and engine) spread over
+worker processes, with the implied time of the article's 270-profile study.
+Usage::
 
     python benchmarks/bench_truck.py [--repeat 3] [--batch 8] [--workers 2] [--tyres ring,point]
+        [--engines compiled,numpy]
+
+Targets: issue 10, 10x real time with the ring tyre; issue 13, 20x (ring)
+and 50x (point) for one run on one core.
 """
 from __future__ import annotations
 
@@ -36,12 +43,12 @@ def _profile(seed):
     return roadlib.Profile(a, 0.5 * a + 0.866 * b, dx=dx, name=f"bench-{seed}")
 
 
-def _run(seed, tyre=None):
+def _run(seed, tyre=None, engine="compiled"):
     from roadlib.truck import simulate
 
     prof = _profile(seed)
     t0 = time.perf_counter()
-    r = simulate(prof, speed_kmh=100.0, tyre=tyre)
+    r = simulate(prof, speed_kmh=100.0, tyre=tyre, engine=engine)
     return time.perf_counter() - t0, float(r.time[-1]), r.wall_time
 
 
@@ -51,17 +58,20 @@ def main(argv=None):
     ap.add_argument("--batch", type=int, default=8, help="runs in the multi-process batch")
     ap.add_argument("--workers", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--tyres", default="ring,point", help="tyre models to time, comma-separated")
+    ap.add_argument("--engines", default="compiled,numpy", help="engines to time, comma-separated")
     args = ap.parse_args(argv)
 
     print(f"machine load before: {os.getloadavg()[0]:.2f} (1-min average)")
     for tyre in args.tyres.split(","):
-        _run(0, tyre)  # warm-up: imports, model build, caches
-        singles = [_run(1 + i, tyre) for i in range(args.repeat)]
-        wall = statistics.median(s[0] for s in singles)
-        loop = statistics.median(s[2] for s in singles)
-        sim = statistics.median(s[1] for s in singles)
-        print(f"tyre={tyre}: one 1 km run at 100 km/h: {sim:.2f} s simulated, wall {wall:.2f} s "
-              f"(time loop {loop:.2f} s), real-time factor {sim / wall:.1f}x on one core")
+        for engine in args.engines.split(","):
+            _run(0, tyre, engine)  # warm-up: imports, compilation or its cache, model build
+            singles = [_run(1 + i, tyre, engine) for i in range(args.repeat)]
+            wall = statistics.median(s[0] for s in singles)
+            loop = statistics.median(s[2] for s in singles)
+            sim = statistics.median(s[1] for s in singles)
+            print(f"tyre={tyre} engine={engine}: one 1 km run at 100 km/h: {sim:.2f} s simulated, wall {wall:.2f} s "
+                  f"(time loop {loop:.2f} s), real-time factor {sim / wall:.1f}x on one core "
+                  f"({sim / loop:.1f}x in the time loop)")
 
     t0 = time.perf_counter()
     with ProcessPoolExecutor(max_workers=args.workers) as pool:
