@@ -65,7 +65,10 @@ for the point tyre kept for comparison, ``simulate(..., tyre="point")``):
   with the point tyre; with the ring tyre 0.1-2 % (the cams' envelope has
   corners over sharp road features, and the ring states' energies are
   booked the same way; measured on 300 m class-B to C roads).
-  All forces are numpy vectors.
+* Engine: everything in a step but Pinocchio's ABA (forces, tread and ring
+  updates, leapfrog, controllers, the ring's energy terms) is one call of
+  the Numba-compiled :mod:`roadlib.truck.kernel`; ``engine="numpy"`` runs the
+  numpy reference it reproduces at rounding level (tests), about 4x slower.
 
 End stops: each suspension side meets a bump/rebound stop 80 mm from its
 static position (Kraz force-deflection curve, elastic) and each seat an
