@@ -63,13 +63,17 @@ MODULES = {
     # in the order of need of issue 16 (a --budget cuts the last ones first)
     "impacts": ("roadlib/impacts.py", ["tests/test_impacts.py"], None),
     "synth": ("roadlib/synth.py", ["tests/test_synth.py", "tests/test_iso8608_class.py"], None),
+    # (the compiled step, roadlib/truck/kernel.py, cannot carry mutmut's trampolines
+    # through Numba; it is held to the numpy reference by tests/test_truck_kernel.py,
+    # which therefore also catches the reference's mutants)
     "tyre": ("roadlib/truck/tyre.py",
-             ["tests/test_truck.py", "tests/test_truck_forces_mutation.py"], None),
+             ["tests/test_truck.py", "tests/test_truck_forces_mutation.py", "tests/test_truck_kernel.py"], None),
     # the truck's force evaluation: the methods of the simulator's _Forces class
     "truck_forces": ("roadlib/truck/simulate.py",
-                     ["tests/test_truck.py", "tests/test_truck_forces_mutation.py"],
+                     ["tests/test_truck.py", "tests/test_truck_forces_mutation.py", "tests/test_truck_kernel.py"],
                      ["roadlib.truck.simulate.x\u01c1_Forces\u01c1*"]),
-    "stats": ("roadlib/stats.py", ["tests/test_stats.py", "tests/test_stats_inference.py"], None),
+    "stats": ("roadlib/stats.py", ["tests/test_stats.py", "tests/test_stats_inference.py",
+                                  "tests/test_stats_contract.py"], None),
     "fatigue": ("roadlib/fatigue.py", ["tests/test_fatigue.py"], None),
     "goldencar": ("roadlib/goldencar.py", ["tests/test_goldencar.py"], None),
     "roughness": ("roadlib/roughness.py", ["tests/test_roughness.py"], None),
