@@ -756,3 +756,27 @@ def test_phases_are_uniform_and_no_nyquist_term_with_a_lower_cut():
     # with only a lower cut the even record still has no Nyquist term
     even = np.abs(np.fft.rfft(synth.random_elevation(1000, 0.025, 64e-6, seed=4, n_min=0.4)))
     assert even[-1] < 1e-12 * even.max()
+
+
+def test_track_coherence_follows_the_waviness_it_is_given():
+    """The two tracks' coherence is the isotropic model's at the profile's own waviness.
+
+    Estimated as the real part of the normalised cross-spectrum (Welch, 32 segments) of
+    13 km of class B road; at w = 3 the model is 0.69 around 0.1 c/m and 0.35 around
+    0.2 c/m, against 0.55 and 0.23 at the default w = 2 (Dodds and Robson's isotropic
+    surface, :func:`roadlib.synth.coherence_isotropic`).
+    """
+    from scipy import signal
+
+    dx = 0.1
+    for w, other in ((3.0, 2.0), (2.0, 3.0)):
+        tracks = synth.random_tracks(2 ** 17, dx, "B", w=w, seed=11)
+        f, pxy = signal.csd(tracks[0], tracks[1], fs=1 / dx, nperseg=4096)
+        _, pxx = signal.welch(tracks[0], fs=1 / dx, nperseg=4096)
+        _, pyy = signal.welch(tracks[1], fs=1 / dx, nperseg=4096)
+        rho = pxy.real / np.sqrt(pxx * pyy)
+        for lo, hi in ((0.08, 0.12), (0.15, 0.25)):
+            band = (f >= lo) & (f <= hi)
+            estimate = rho[band].mean()
+            assert abs(estimate - synth.coherence_isotropic(f[band], 1.8, w).mean()) < 0.05
+            assert abs(estimate - synth.coherence_isotropic(f[band], 1.8, other).mean()) > 0.08
