@@ -75,9 +75,12 @@ MODULES = {
     "stats": ("roadlib/stats.py", ["tests/test_stats.py", "tests/test_stats_inference.py",
                                   "tests/test_stats_contract.py"], None),
     "fatigue": ("roadlib/fatigue.py", ["tests/test_fatigue.py"], None),
-    "goldencar": ("roadlib/goldencar.py", ["tests/test_goldencar.py"], None),
-    "roughness": ("roadlib/roughness.py", ["tests/test_roughness.py"], None),
-    "filters": ("roadlib/filters.py", ["tests/test_filters.py"], None),
+    # goldencar's fast cascades (_run_step_change, _run_zero_dc) are called by the indices:
+    # their tests are those of roughness and of the fast indices
+    "goldencar": ("roadlib/goldencar.py", ["tests/test_goldencar.py", "tests/test_goldencar_contract.py",
+                                           "tests/test_indices_fast.py"], None),
+    "roughness": ("roadlib/roughness.py", ["tests/test_roughness.py", "tests/test_indices_fast.py"], None),
+    "filters": ("roadlib/filters.py", ["tests/test_filters.py", "tests/test_goldencar_contract.py"], None),
     "iso2631": ("roadlib/iso2631.py", ["tests/test_iso2631.py"], None),
 }
 
