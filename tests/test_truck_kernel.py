@@ -73,6 +73,14 @@ def test_compiled_step_fails_where_the_reference_fails(params):
         errors.append(info.value)
     assert errors[0].reason == errors[1].reason
     assert errors[0].time == errors[1].time
+    # a 0.3 m drop: the front axle falls longer than its suspension can follow
+    # (free fall over its rebound travel, 0.16 s: simulation.airborne_limit)
+    drop = roadlib.Profile(np.where(x > 20, -0.3, 0.0), dx=0.025, name="drop")
+    for engine in ("numpy", "compiled"):
+        with pytest.raises(TruckSimulationError, match="axle 1 off the ground for more than 0.16 s") as info:
+            simulate(drop, params=params, engine=engine)
+        errors.append(info.value)
+    assert errors[2].time == errors[3].time > 0.7
     with pytest.raises(ValueError, match="engine"):
         simulate(wall, params=params, engine="fortran")
 
