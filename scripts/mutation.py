@@ -76,12 +76,12 @@ MODULES = {
                                   "tests/test_stats_contract.py"], None),
     "fatigue": ("roadlib/fatigue.py", ["tests/test_fatigue.py"], None),
     # goldencar's fast cascades (_run_step_change, _run_zero_dc) are called by the indices:
-    # their tests are those of roughness and of the fast indices
+    # roughness's tests check them (test_indices_fast needs benchmarks/, which a shard lacks)
     "goldencar": ("roadlib/goldencar.py", ["tests/test_goldencar.py", "tests/test_goldencar_contract.py",
-                                           "tests/test_indices_fast.py"], None),
-    "roughness": ("roadlib/roughness.py", ["tests/test_roughness.py", "tests/test_indices_fast.py"], None),
+                                           "tests/test_roughness.py"], None),
+    "roughness": ("roadlib/roughness.py", ["tests/test_roughness.py"], None),
     "filters": ("roadlib/filters.py", ["tests/test_filters.py", "tests/test_goldencar_contract.py"], None),
-    "iso2631": ("roadlib/iso2631.py", ["tests/test_iso2631.py"], None),
+    "iso2631": ("roadlib/iso2631.py", ["tests/test_iso2631.py", "tests/test_iso2631_contract.py"], None),
 }
 
 # mutmut's exit codes (mutmut.stats.status_by_exit_code), folded into ours
