@@ -76,10 +76,10 @@ MODULES = {
                                   "tests/test_stats_contract.py"], None),
     "fatigue": ("roadlib/fatigue.py", ["tests/test_fatigue.py"], None),
     # goldencar's fast cascades (_run_step_change, _run_zero_dc) are called by the indices:
-    # roughness's tests check them (test_indices_fast needs benchmarks/, which a shard lacks)
+    # roughness's and the fast indices' tests check them
     "goldencar": ("roadlib/goldencar.py", ["tests/test_goldencar.py", "tests/test_goldencar_contract.py",
-                                           "tests/test_roughness.py"], None),
-    "roughness": ("roadlib/roughness.py", ["tests/test_roughness.py"], None),
+                                           "tests/test_roughness.py", "tests/test_indices_fast.py"], None),
+    "roughness": ("roadlib/roughness.py", ["tests/test_roughness.py", "tests/test_indices_fast.py"], None),
     "filters": ("roadlib/filters.py", ["tests/test_filters.py", "tests/test_goldencar_contract.py"], None),
     "iso2631": ("roadlib/iso2631.py", ["tests/test_iso2631.py", "tests/test_iso2631_contract.py"], None),
 }
@@ -116,7 +116,7 @@ def prepare(shard):
     rel, tests, _ = MODULES[shard]
     work = WORK / shard
     work.mkdir(parents=True, exist_ok=True)
-    for name in ("roadlib", "tests"):
+    for name in ("roadlib", "tests", "benchmarks"):  # benchmarks: the previous indices code some tests compare with
         link = work / name
         if not link.is_symlink():
             link.symlink_to(os.path.relpath(ROOT / name, work))
@@ -124,7 +124,7 @@ def prepare(shard):
     text = (ROOT / "pyproject.toml").read_text()
     text = re.sub(r"(?ms)^\[tool\.mutmut\]\n.*?(?=^\[|\Z)", "", text)
     conf = dict(_mutmut_section())
-    conf.update(source_paths=["roadlib"], only_mutate=[rel],
+    conf.update(source_paths=["roadlib"], only_mutate=[rel], also_copy=["benchmarks"],
                 pytest_add_cli_args_test_selection=list(tests))
     body = "".join(f"{k} = {_toml_value(v)}\n" for k, v in conf.items())
     new = text.rstrip("\n") + "\n\n[tool.mutmut]\n" + body

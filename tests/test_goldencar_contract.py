@@ -25,7 +25,8 @@ def _stroke_gain(wavelength, v):
 @pytest.mark.parametrize("dx", [0.025, 0.1, 11 / 100.47, 0.25])
 def test_astm_initial_state_is_the_slope_of_the_first_11_m(dx):
     x = np.arange(int(round(40 / dx)) + 1) * dx
-    z = 0.004 * x + 0.002 * np.sin(2 * np.pi * x / 3.3)  # a grade: the 11 m slope is not zero
+    # a grade (the 11 m slope is not zero) on a datum away from zero
+    z = 0.05 + 0.004 * x + 0.002 * np.sin(2 * np.pi * x / 3.3)
     v = 80 / 3.6
     i11 = int(np.floor(11.0 / dx + 0.5))  # ASTM E1926: NINT(11 / dx) samples
     s11 = (z[i11] - z[0]) / (i11 * dx)
@@ -33,6 +34,38 @@ def test_astm_initial_state_is_the_slope_of_the_first_11_m(dx):
     # tyre deflection 0, wheel velocity v s11, suspension stroke 0, body velocity v s11
     np.testing.assert_allclose(states[0], [0.0, v * s11, 0.0, v * s11], rtol=1e-12, atol=1e-15)
     np.testing.assert_array_equal(goldencar.astm_simulation(z, dx, states=(1,))[:, 0], states[:, 1])
+
+
+def test_astm_run_with_another_base_is_the_loop_with_that_base():
+    from scipy.linalg import expm
+
+    dx, base, v = 0.025, 0.5, 80 / 3.6
+    rng = np.random.default_rng(2)
+    x = np.arange(int(round(60 / dx)) + 1) * dx
+    z = 0.003 * np.sin(2 * np.pi * x / 0.9) + np.cumsum(rng.normal(0, 2e-4, x.size))
+    states = goldencar.astm_simulation(z, dx, base=base)
+    # the standard's loop in slope variables, k = NINT(base / dx) = 20 samples
+    k = int(base / dx + 0.5)
+    A = np.array([[0.0, 1.0, 0.0, 0.0], [-K2, -C, K2, C], [0.0, 0.0, 0.0, 1.0],
+                  [K2 / MU, C / MU, -(K1 + K2) / MU, -C / MU]])
+    B = np.array([0.0, 0.0, 0.0, K1 / MU])
+    ST = expm(A * dx / v)
+    PR = np.linalg.solve(A, (ST - np.eye(4)) @ B)
+    i11 = int(11.0 / dx + 0.5)
+    s = (z[i11] - z[0]) / (i11 * dx)
+    state, rate = np.array([s, 0.0, s, 0.0]), []
+    for i in range(z.size - k):
+        state = ST @ state + PR * ((z[i + k] - z[i]) / (k * dx))
+        rate.append(state[2] - state[0])
+    # stroke rate = wheel velocity - body velocity (m/s) = v x (slope difference)
+    np.testing.assert_allclose(states[1:, 1] - states[1:, 3], v * np.array(rate), rtol=1e-9, atol=1e-12)
+
+
+def test_quarter_car_from_rest_is_the_zero_initial_state():
+    u = np.sin(np.linspace(0, 20, 500))
+    rest = goldencar.simulate(u, 0.001)
+    np.testing.assert_array_equal(rest, goldencar.simulate(u, 0.001, np.zeros(4)))
+    assert np.abs(rest).max() > 0
 
 
 @pytest.mark.parametrize("method", ["astm", "paper"])
@@ -47,7 +80,7 @@ def test_iri_at_another_speed_is_the_quarter_car_at_that_speed(method):
     got = goldencar.iri(z, dx, method, speed_kmh=kmh)
     assert got == pytest.approx(expected, rel=0.01)
     assert abs(got / goldencar.iri(z, dx, method) - 1.0) > 0.05  # and not the 80 km/h value
-    with pytest.raises(ValueError, match=r"speed_kmh.*km/h"):
+    with pytest.raises(ValueError, match=r"^speed_kmh must be a positive finite number \(km/h\), "):
         goldencar.iri(z, dx, method, speed_kmh=-5.0)
 
 
@@ -64,8 +97,9 @@ def test_spacing_limits_are_the_article_band_edge_and_the_tyre_filter():
     goldencar.check_spacing(0.124, "paper")
     with pytest.raises(ProfileError) as info:
         goldencar.check_spacing(0.125, "paper", source="road.erd")
-    assert info.value.path == "road.erd" and info.value.message.startswith("profile: spacing 0.125 m")
-    assert "use method='astm'" in info.value.message
+    assert info.value.path == "road.erd"
+    assert info.value.message == ("profile: spacing 0.125 m is too coarse for the paper method's "
+                                  "4 cycles/m tyre filter (needs dx < 0.125 m); use method='astm'")
 
 
 def test_track_errors_name_the_problem():

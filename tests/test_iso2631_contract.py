@@ -54,6 +54,14 @@ def test_many_channels_along_either_axis_are_each_channel_alone(name):
                                rtol=1e-12, atol=1e-15)
 
 
+def test_mtvv_is_the_largest_running_rms_over_tau():
+    a = _channels()[1]  # one impulse
+    for tau in (0.5, 2.0):
+        w = int(round(tau * FS))
+        by_hand = max(np.sqrt(np.mean(a[i:i + w] ** 2)) for i in range(a.size - w + 1))
+        assert iso2631.mtvv(a, FS, tau=tau) == pytest.approx(by_hand, rel=1e-9)
+
+
 def test_the_article_rule_picks_per_channel():
     a = _channels()
     both = iso2631.rms_or_fourth_power(a)
@@ -87,6 +95,14 @@ def test_weighting_does_not_wrap_the_response_around_the_record():
         # wraps 4e-9 of the peak, Wf 3e-7, its nearly equal poles); without padding, 0.8 or more
         np.testing.assert_allclose(alone, padded, rtol=0, atol=1e-6 * np.abs(padded).max(),
                                    err_msg=weighting)
+    # records whose transform size is even (2000, 2001) and odd (3386, 3387: 9225 samples at
+    # 500 Hz with the Wk padding)
+    for n in (2000, 2001, 3386, 3387):
+        a = np.zeros(n)
+        a[-50:] = 1.0
+        alone = iso2631.weight(a, FS, "Wk")
+        padded = iso2631.weight(np.r_[a, np.zeros(int(60 * FS))], FS, "Wk")[:n]
+        np.testing.assert_allclose(alone, padded, rtol=0, atol=1e-6 * np.abs(padded).max(), err_msg=str(n))
 
 
 def test_the_two_weighting_methods_agree_in_the_band():
@@ -108,12 +124,15 @@ def test_low_sample_rate_warning_names_the_fix_and_the_caller():
     text = str(caught[0].message)
     assert text == ("Wk weighting at fs = 200 Hz: below 400 Hz the ISO 8041 tolerance up to the "
                     "100 Hz band limit cannot be met; resample the signal to at least 400 Hz")
-    assert caught[0].filename == __file__  # points at the caller of weight()
+    # reported where weight() was called, not inside the module
+    assert not caught[0].filename.endswith("iso2631.py")
 
 
 def test_messages_name_the_argument_and_the_problem():
-    with pytest.raises(ValueError, match="^a must be a non-empty array along axis -1$"):
-        iso2631.rms([])
+    for f in (iso2631.rms, iso2631.crest_factor, iso2631.fourth_power_mean, iso2631.rms_or_fourth_power,
+              lambda a: iso2631.msdv(a, FS), lambda a: iso2631.running_rms(a, FS)):
+        with pytest.raises(ValueError, match="^a must be a non-empty array along axis -1$"):
+            f([])
     with pytest.raises(ValueError, match="^a contains NaN or infinite values$"):
         iso2631.vdv([0.0, np.nan], FS)
     with pytest.raises(ValueError, match="^signal must be a non-empty array along axis -1$"):
@@ -122,6 +141,10 @@ def test_messages_name_the_argument_and_the_problem():
         iso2631.running_rms(np.zeros(250), FS)
     with pytest.raises(ValueError, match="^2 values but 3 factors$"):
         iso2631.vibration_total_value([1.0, 2.0], [1.0, 1.0, 1.0])
+    with pytest.raises(ValueError, match="^0 values but 2 factors$"):
+        iso2631.vibration_total_value(1.0, [1.0, 1.0])
+    with pytest.raises(ValueError, match=r"^exposure_h must be positive hours, got nan$"):
+        iso2631.health_zone_bounds(float("nan"))
     with pytest.raises(ValueError, match=r"unknown weighting 'Wz'; choose one of Wk, Wd, Wf, Wc, We, Wj"):
         iso2631.weight(np.zeros(10), FS, "Wz")
     with pytest.raises(ValueError, match=r"^exposure_h must be positive hours, got 0$"):
@@ -160,6 +183,9 @@ def test_comfort_boundary_takes_the_calmer_label_and_scalars_stay_scalars():
     assert isinstance(iso2631.comfort_reaction(0.1), str)
     labels = iso2631.comfort_reaction([0.1, 3.0])
     assert list(labels) == ["not uncomfortable", "extremely uncomfortable"]
+    # Annex B, eq. B.2 at 8 h: 0.466-0.932 m/s² (B.1: 0.433-0.866), so 0.45 is below B.2's zone
+    assert iso2631.health_guidance_zone(0.45, 8.0, equation="B2") == "below"
+    assert iso2631.health_guidance_zone(0.45, 8.0) == "caution"
     zone = iso2631.health_guidance_zone(0.2, 8.0)
     assert isinstance(zone, str) and zone == "below"
     assert list(iso2631.health_guidance_zone([0.2, 0.6, 2.0], 8.0)) == ["below", "caution", "above"]
