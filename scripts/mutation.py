@@ -79,7 +79,8 @@ MODULES = {
     # roughness's and the fast indices' tests check them
     "goldencar": ("roadlib/goldencar.py", ["tests/test_goldencar.py", "tests/test_goldencar_contract.py",
                                            "tests/test_roughness.py", "tests/test_indices_fast.py"], None),
-    "roughness": ("roadlib/roughness.py", ["tests/test_roughness.py", "tests/test_indices_fast.py"], None),
+    "roughness": ("roadlib/roughness.py", ["tests/test_roughness.py", "tests/test_indices_fast.py",
+                                           "tests/test_goldencar_contract.py"], None),
     "filters": ("roadlib/filters.py", ["tests/test_filters.py", "tests/test_goldencar_contract.py"], None),
     "iso2631": ("roadlib/iso2631.py", ["tests/test_iso2631.py", "tests/test_iso2631_contract.py"], None),
 }

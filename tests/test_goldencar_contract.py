@@ -149,3 +149,37 @@ def test_unknown_band_lists_the_known_ones():
     prof = roadlib.Profile(np.zeros(1000), dx=0.025)
     with pytest.raises(ValueError, match=r"unknown band 'X'; expected one of \['I', 'L', 'M', 'S', 'HP91'\]"):
         filters.filter_profile(prof, "X")
+
+
+# -- roughness.indices: what it says when it cannot run ----------------------
+
+def test_indices_messages_name_the_profile_and_the_fix():
+    from roadlib import roughness
+
+    with pytest.raises(TypeError) as info:
+        roughness.indices(np.zeros(1000))
+    assert str(info.value) == ("indices() takes a roadlib.Profile, not ndarray; wrap elevations first: "
+                               "roadlib.Profile(left, right, dx=...) (or roadlib.read_profile(path) for a file)")
+    with pytest.raises(ProfileError) as info:
+        roughness.indices(roadlib.Profile(np.zeros(401), dx=0.025, name="stub"))
+    assert info.value.message == ("profile 'stub' is 10.000 m long; at least 11 m are needed "
+                                  "for the golden-car indices")
+    # an unnamed coarse profile is called "profile" in the spacing error
+    with pytest.raises(ProfileError) as info:
+        roughness.indices(roadlib.Profile(np.zeros(200), dx=0.125), method="paper")
+    assert info.value.message.startswith("profile: spacing 0.125 m is too coarse for the paper method's")
+    with pytest.raises(ProfileError) as info:
+        roughness.indices(roadlib.Profile(np.zeros(200), dx=0.125, name="P7"), method="paper")
+    assert info.value.message.startswith("profile 'P7': spacing 0.125 m")
+
+
+def test_track_indices_default_method_is_the_papers():
+    from roadlib import roughness
+
+    rng = np.random.default_rng(5)
+    z = np.cumsum(rng.normal(0, 3e-4, 4001))
+    default = roughness.track_indices(z, 0.025)
+    paper = roughness.track_indices(z, 0.025, method="paper")
+    assert default == paper and default != roughness.track_indices(z, 0.025, method="astm")
+    with pytest.raises(ValueError, match=r"^unknown method 'PAPER'; expected one of \('paper', 'astm'\)$"):
+        roughness.track_indices(z, 0.025, method="PAPER")
