@@ -183,3 +183,14 @@ def test_track_indices_default_method_is_the_papers():
     assert default == paper and default != roughness.track_indices(z, 0.025, method="astm")
     with pytest.raises(ValueError, match=r"^unknown method 'PAPER'; expected one of \('paper', 'astm'\)$"):
         roughness.track_indices(z, 0.025, method="PAPER")
+
+
+def test_indices_table_computes_the_method_asked_for():
+    from roadlib import roughness
+
+    rng = np.random.default_rng(8)
+    profs = [roadlib.Profile(np.cumsum(rng.normal(0, 3e-4, 2001)), dx=0.025, name=f"p{i}") for i in range(2)]
+    table = roughness.indices_table(profs, method="astm")
+    for i, p in enumerate(profs):
+        assert table.iloc[i]["iri"] == pytest.approx(roughness.indices(p, "astm")["iri"], rel=1e-12)
+    assert table.iloc[0]["iri"] != pytest.approx(roughness.indices(profs[0], "paper")["iri"], rel=1e-6)
