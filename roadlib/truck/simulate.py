@@ -68,7 +68,7 @@ for the point tyre kept for comparison, ``simulate(..., tyre="point")``):
 * Engine: everything in a step but Pinocchio's ABA (forces, tread and ring
   updates, leapfrog, controllers, the ring's energy terms) is one call of
   the Numba-compiled :mod:`roadlib.truck.kernel`; ``engine="numpy"`` runs the
-  numpy reference it reproduces at rounding level (tests), about 4x slower.
+  numpy reference it reproduces at rounding level (tests), 2-4x slower.
 
 End stops: each suspension side meets a bump/rebound stop 80 mm from its
 static position (Kraz force-deflection curve, elastic) and each seat an
@@ -771,7 +771,8 @@ def simulate(profile, speed_kmh: float = 100.0, params: TruckParameters | None =
     engine : {"compiled", "numpy"}
         The time step outside Pinocchio as one compiled call per step
         (:mod:`roadlib.truck.kernel`), or the numpy reference it is tested
-        against (the same arithmetic, about 5x slower).
+        against (the same arithmetic; 3.8x slower with the ring tyre, 2.4x with
+        the point tyre, ``benchmarks/bench_truck.py``).
 
     Returns
     -------
