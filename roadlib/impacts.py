@@ -276,9 +276,12 @@ def energy_components(result):
     work = _integral(time, power, t_in, t_out)
     speed = signals["com_vx"].to_numpy(float)
     height = signals["com_z"].to_numpy(float)
-    mass = float(result.total_mass)
     v_in, v_out = np.interp([t_in, t_out], time, speed)
     z_in, z_out = np.interp([t_in, t_out], time, height)
+    return _energy_terms(work, v_in, v_out, z_in, z_out, float(result.total_mass))
+
+
+def _energy_terms(work, v_in, v_out, z_in, z_out, mass):
     kinetic = 0.5 * (v_in**2 - v_out**2) * mass
     potential = (z_in - z_out) * STANDARD_GRAVITY * mass
     return {"energy": work + kinetic + potential, "energy_wheel_work": work,
@@ -321,7 +324,10 @@ def dynamic_load_coefficient(result):
     names = list(result.tyre_names)
     forces = result.tyre_normal_forces[names].to_numpy(float)[window]
     static = result.static_tyre_normal_forces[names].to_numpy(float)
-    dlc = forces.std(axis=0) / static
+    return _dlc_groups(forces.std(axis=0) / static, names)
+
+
+def _dlc_groups(dlc, names):
     axle = np.array([int(name[0]) for name in names])
     return {f"dlc_{g}": float(dlc[np.isin(axle, axles)].mean()) for g, (_, axles) in DLC_GROUPS.items()}
 
@@ -353,27 +359,41 @@ def safety(result, thresholds=SAFETY_THRESHOLDS):
     step = np.gradient(cab_x)[window]
     forces = result.tyre_normal_forces[list(result.tyre_names)].to_numpy(float)[window]
     static = result.static_tyre_normal_forces[list(result.tyre_names)].to_numpy(float)
-    front = np.isin(result.tyre_names, FRONT_TYRES)
+    front = _front_tyres(result.tyre_names)
+    distances = [step @ (forces < (pct / 100.0) * static) for pct in thresholds]  # m, one per tyre
+    return _safety_per_km(distances, thresholds, front, float(result.profile_length))
+
+
+def _front_tyres(names):
+    front = np.isin(names, FRONT_TYRES)
     if front.sum() != 2:
-        raise ValueError(f"expected front tyres {FRONT_TYRES} in {result.tyre_names}")
-    km = float(result.profile_length) / 1000.0
+        raise ValueError(f"expected front tyres {FRONT_TYRES} in {names}")
+    return front
+
+
+def _safety_per_km(distances, thresholds, front, length_m):
+    km = length_m / 1000.0
     out = {}
-    for pct in thresholds:
-        below = forces < (pct / 100.0) * static
-        distance = step @ below  # one distance per tyre, m
+    for pct, distance in zip(thresholds, distances):
         out[f"safety_front_{pct:g}"] = float(distance[front].mean() / km)
         out[f"safety_rear_{pct:g}"] = float(distance[~front].mean() / km)
     return out
 
 
 class _Weighted:
-    """Frequency-weighted signals of one run, computed once, cut to the profile."""
+    """Frequency-weighted signals of one run, computed once, cut to the profile.
+
+    The measures health, comfort and motion sickness take of them:
+    ``rms``, ``fourth``, ``crest``, ``msdv`` (and ``duration``, s, entry to
+    exit); :class:`OnlineSummary` offers the same from accumulated sums.
+    """
 
     def __init__(self, result):
         self.iso = iso2631
         self.result = result
         self.fs = float(result.fs)
         self.window = profile_window(result)
+        self.duration = float(result.profile_exit_time) - float(result.profile_entry_time)
         self._cache = {}
 
     def get(self, occupant, axis, weighting=None):
@@ -390,6 +410,12 @@ class _Weighted:
 
     def fourth(self, occupant, axis):
         return float(self.iso.fourth_power_mean(self.get(occupant, axis)))
+
+    def crest(self, occupant, axis):
+        return float(self.iso.crest_factor(self.get(occupant, axis)))
+
+    def msdv(self, occupant, axis, weighting):
+        return float(self.iso.msdv(self.get(occupant, axis, weighting), self.fs))
 
 
 def health(result, occupant, exposures_h=HEALTH_EXPOSURES_H, _weighted=None):
@@ -424,8 +450,7 @@ def health(result, occupant, exposures_h=HEALTH_EXPOSURES_H, _weighted=None):
     for method, axes in HEALTH_METHODS.items():
         factors = [AXES.loc[a, "health_factor"] for a in axes]
         if method == "conservative":
-            z = w.get(occ, "seat_z")
-            crest = float(iso.crest_factor(z))
+            crest = w.crest(occ, "seat_z")
             value = w.fourth(occ, "seat_z") if crest > CREST_FACTOR_LIMIT else w.rms(occ, "seat_z")
             fourth = w.fourth(occ, "seat_z")
             out[f"{occ}_seat_z_crest_factor"] = crest
@@ -494,9 +519,8 @@ def motion_sickness(result, occupant, exposure_h=6.0, _weighted=None):
     w = _weighted or _Weighted(result)
     iso = w.iso
     occ = _check_occupant(occupant)
-    msdv = float(iso.msdv(w.get(occ, "seat_z", "Wf"), w.fs))
-    duration = float(result.profile_exit_time) - float(result.profile_entry_time)
-    scaled = msdv * np.sqrt(exposure_h * 3600.0 / duration)
+    msdv = w.msdv(occ, "seat_z", "Wf")
+    scaled = msdv * np.sqrt(exposure_h * 3600.0 / w.duration)
     return {f"{occ}_msdv_z": msdv, f"{occ}_msdv_z_exposure": scaled,
             f"{occ}_vomiting_percent": float(iso.vomiting_incidence(scaled))}
 
@@ -519,14 +543,281 @@ def summarize(result, exposure_h=6.0):
     """
     w = _Weighted(result)
     out = energy_components(result)
-    out["run_duration"] = float(result.profile_exit_time) - float(result.profile_entry_time)
-    for occ in OCCUPANTS:
-        out.update(health(result, occ, _weighted=w))
-        out.update(comfort(result, occ, _weighted=w))
-        out.update(motion_sickness(result, occ, exposure_h, _weighted=w))
     out.update(safety(result))
     out.update(dynamic_load_coefficient(result))
+    return _summary(out, w, exposure_h)
+
+
+def _summary(out, w, exposure_h):
+    """Add the vibration measures of ``w`` to the energy, safety and DLC terms ``out``."""
+    out["run_duration"] = w.duration
+    for occ in OCCUPANTS:
+        out.update(health(None, occ, _weighted=w))
+        out.update(comfort(None, occ, _weighted=w))
+        out.update(motion_sickness(None, occ, exposure_h, _weighted=w))
     return {name: out[name] for name in IMPACT_COLUMNS["name"]}
+
+
+class OnlineSummary:
+    """Every impact of a run reduced block by block, as :func:`summarize` gives them.
+
+    Feed it the blocks of a streamed run, ``simulate(profile,
+    on_block=summary.add)``, then call :meth:`result`. Nothing grows with
+    the run's length: per weighted signal it keeps the last
+    :func:`roadlib.iso2631.settling_time` seconds of input (to weight the
+    next block as the whole record would have been) and running sums (n,
+    Σa², Σa⁴, max |a|); per tyre the running mean and sum of squared
+    deviations of its normal force (Chan's pairwise update) and the
+    distances of eq. (5); for the energy, the trapezoidal integral and the
+    centre of mass's speed and height at entry and exit. Each sample counts
+    once its block says whether it lies between entry and exit (the run
+    reports each as soon as the axle has crossed).
+
+    A weighted sample is taken only once :data:`LOOKAHEAD_S` of input after
+    it has arrived as well: the FFT weighting that :func:`summarize` applies
+    to the whole record is exact at every frequency bin up to the Nyquist
+    frequency and there cut off, which makes it very slightly non-causal (a
+    ringing tail into the past of each input that decays as 1/time). Cut at
+    a block's end without that look-ahead, a weighted signal missed the whole
+    record's by up to 8e-5 of its peak; with 2 s by 5e-8.
+
+    The same numbers as :func:`summarize` on the whole run, to rounding:
+    within 1e-7 relative, measured 1e-8 (``tests/test_impacts_online.py``).
+
+    Parameters
+    ----------
+    exposure_h : float
+        Exposure time (h) of the motion-sickness incidence.
+
+    Examples
+    --------
+    >>> from roadlib.impacts import OnlineSummary
+    >>> summary = OnlineSummary()
+    >>> run = simulate(profile, on_block=summary.add)      # doctest: +SKIP
+    >>> impacts = summary.result()                         # doctest: +SKIP
+    """
+
+    #: Seconds of input awaited after a sample before it is weighted (see above).
+    LOOKAHEAD_S = 2.0
+
+    def __init__(self, exposure_h=6.0):
+        if not exposure_h > 0:
+            raise ValueError(f"exposure_h must be positive, got {exposure_h!r}")
+        self.iso = iso2631
+        self.exposure_h = float(exposure_h)
+        self.fs = None
+        self.blocks = 0
+        keys = {(f"{occ}_{AXES.loc[axis, 'signal']}", AXES.loc[axis, "weighting"])
+                for occ in OCCUPANTS for axis in AXES.index}
+        keys |= {(f"{occ}_{AXES.loc['seat_z', 'signal']}", "Wf") for occ in OCCUPANTS}
+        self._keys = sorted(keys)
+        self._past = {key: np.zeros(0) for key in self._keys}  # weighted input, its last settling time
+        self._pending = {key: np.zeros(0) for key in self._keys}  # input awaiting its look-ahead
+        self._pending_inside = np.zeros(0, bool)
+        self._sums = {key: np.zeros(4) for key in self._keys}  # n, Σa², Σa⁴, max |a|
+        self._first_time = self._last = None  # the run's first time; the last sample seen
+        self._entry = self._exit = float("nan")
+        self._work = 0.0
+        self._work_point = None  # last point (t, power) of the energy integral
+        self._at_entry = self._at_exit = None  # (com_vx, com_z)
+        self._held = None  # the last sample, waiting for the next for its eq. (5) step
+        self._distances = None
+        self._force_n = 0
+        self._force_mean = self._force_m2 = None
+        self._speed_sum, self._speed_n = 0.0, 0
+        self._meta = None
+
+    def add(self, block):
+        """Reduce one block (a :class:`roadlib.truck.TruckResult` of consecutive samples)."""
+        time = np.asarray(block.time, dtype=float)
+        if not time.size:
+            return
+        if self.fs is None:
+            self.fs = float(block.fs)
+            self._first_time = float(time[0])
+            names = list(block.tyre_names)
+            self._meta = dict(names=names, static=block.static_tyre_normal_forces[names].to_numpy(float),
+                              length=float(block.profile_length), mass=float(block.total_mass),
+                              front=_front_tyres(block.tyre_names))
+            self._distances = np.zeros((len(SAFETY_THRESHOLDS), len(names)))
+        elif float(block.fs) != self.fs:
+            raise ValueError(f"block {self.blocks}: sample rate {block.fs} Hz, the run's is {self.fs} Hz")
+        self.blocks += 1
+        self._entry, self._exit = float(block.profile_entry_time), float(block.profile_exit_time)
+        inside = np.zeros(time.size, bool) if np.isnan(self._entry) else time >= self._entry
+        if not np.isnan(self._exit):
+            inside &= time <= self._exit
+        signals = block.signals
+        for key in self._keys:
+            self._pending[key] = np.concatenate([self._pending[key], signals[key[0]].to_numpy(float)])
+        self._pending_inside = np.concatenate([self._pending_inside, inside])
+        self._weigh(self._pending_inside.size - int(np.ceil(self.LOOKAHEAD_S * self.fs)))
+        forces = block.tyre_normal_forces[self._meta["names"]].to_numpy(float)
+        self._reduce_forces(forces[inside])
+        speed = signals["frame_vx"].to_numpy(float)[inside]
+        self._speed_sum += float(speed.sum())
+        self._speed_n += speed.size
+        power = np.zeros(time.size)
+        for name in drive_tyres(block):
+            power += (signals[f"drive_omega_{name}"].to_numpy(float)
+                      * signals[f"drive_torque_{name}"].to_numpy(float))
+        self._integrate(time, power, signals["com_vx"].to_numpy(float), signals["com_z"].to_numpy(float))
+        self._steps(time, signals["cab_x"].to_numpy(float), forces, inside)
+        self._last = (float(time[-1]), float(power[-1]), float(signals["com_vx"].iloc[-1]),
+                      float(signals["com_z"].iloc[-1]))
+
+    def _weigh(self, ready):
+        """Weight the first ``ready`` pending samples of every signal and add them to the sums."""
+        if ready <= 0:
+            return
+        inside = self._pending_inside[:ready]
+        self._pending_inside = self._pending_inside[ready:]
+        for key in self._keys:
+            weighting = key[1]
+            past, pending = self._past[key], self._pending[key]
+            record = np.concatenate([past, pending])
+            weighted = self.iso.weight(record, self.fs, weighting)[past.size:past.size + ready]
+            keep = int(np.ceil(self.iso.settling_time(weighting) * self.fs))
+            self._past[key] = record[:past.size + ready][-keep:].copy()
+            self._pending[key] = pending[ready:].copy()
+            a = weighted[inside]
+            if a.size:
+                a2 = a * a
+                sums = self._sums[key]
+                sums[0] += a.size
+                sums[1] += a2.sum()
+                sums[2] += (a2 * a2).sum()
+                sums[3] = max(sums[3], float(np.abs(a).max()))
+
+    def _reduce_forces(self, forces):
+        n_b = forces.shape[0]
+        if not n_b:
+            return
+        mean_b = forces.mean(axis=0)
+        m2_b = ((forces - mean_b) ** 2).sum(axis=0)
+        if not self._force_n:
+            self._force_n, self._force_mean, self._force_m2 = n_b, mean_b, m2_b
+            return
+        n = self._force_n + n_b
+        delta = mean_b - self._force_mean
+        self._force_mean = self._force_mean + delta * (n_b / n)
+        self._force_m2 = self._force_m2 + m2_b + delta * delta * (self._force_n * n_b / n)
+        self._force_n = n
+
+    def _integrate(self, time, power, speed, height):
+        """Eq. (1)'s trapezoidal integral and the end states, as :func:`energy_components`."""
+        if self._last is not None:  # the sample before this block brackets a crossing at its start
+            t_prev, p_prev, v_prev, z_prev = self._last
+            time, power = np.concatenate([[t_prev], time]), np.concatenate([[p_prev], power])
+            speed, height = np.concatenate([[v_prev], speed]), np.concatenate([[z_prev], height])
+        t_in, t_out = self._entry, self._exit
+        if np.isnan(t_in) or (self._work_point is not None and self._at_exit is not None):
+            return
+        points_t, points_p = [], []
+        if self._work_point is None:
+            self._at_entry = (float(np.interp(t_in, time, speed)), float(np.interp(t_in, time, height)))
+            self._work_point = (t_in, float(np.interp(t_in, time, power)))
+        inside = (time > t_in) & ((time < t_out) if not np.isnan(t_out) else True)
+        if self._last is not None:
+            inside[0] = False  # counted with its own block
+        points_t.extend(time[inside])
+        points_p.extend(power[inside])
+        if not np.isnan(t_out):
+            self._at_exit = (float(np.interp(t_out, time, speed)), float(np.interp(t_out, time, height)))
+            points_t.append(t_out)
+            points_p.append(float(np.interp(t_out, time, power)))
+        t = np.concatenate([[self._work_point[0]], points_t])
+        p = np.concatenate([[self._work_point[1]], points_p])
+        self._work += float(np.trapezoid(p, t))
+        self._work_point = (float(t[-1]), float(p[-1]))
+
+    def _steps(self, time, cab_x, forces, inside):
+        """Eq. (5)'s distances: each sample's step (x_{j+1} - x_{j-1}) / 2 once its successor is known."""
+        if self._held is not None:
+            x_before, x_held, f_held, in_held = self._held
+            x = np.concatenate([[x_before, x_held], cab_x]) if x_before is not None else \
+                np.concatenate([[x_held], cab_x])
+            f = np.vstack([f_held, forces])
+            win = np.concatenate([[in_held], inside])
+            if x_before is None:  # the run's first sample: one-sided
+                step = np.concatenate([[x[1] - x[0]], (x[2:] - x[:-2]) / 2])
+            else:
+                step = (x[2:] - x[:-2]) / 2
+        else:
+            x, f, win = cab_x, forces, inside
+            step = np.concatenate([[x[1] - x[0]], (x[2:] - x[:-2]) / 2]) if x.size > 1 else np.zeros(0)
+        # every sample but the last now has its step
+        self._count(step, f[:step.size], win[:step.size])
+        self._held = (float(x[-2]) if x.size > 1 else None, float(x[-1]), f[-1:], bool(win[-1]))
+
+    def _count(self, step, forces, win):
+        if not win.any():
+            return
+        step, forces = step[win], forces[win]
+        for i, pct in enumerate(SAFETY_THRESHOLDS):
+            self._distances[i] += step @ (forces < (pct / 100.0) * self._meta["static"])
+
+    def _finish_steps(self):
+        x_before, x_held, f_held, in_held = self._held
+        step = np.array([x_held - x_before]) if x_before is not None else np.zeros(1)  # one-sided end
+        self._count(step, f_held, np.array([in_held]))
+        self._held = None
+
+    @property
+    def duration(self):
+        return self._exit - self._entry
+
+    @property
+    def mean_speed(self):
+        """Mean frame speed between entry and exit, m/s (nan before entry)."""
+        return self._speed_sum / self._speed_n if self._speed_n else float("nan")
+
+    def _stat(self, occupant, axis, weighting=None):
+        key = (f"{occupant}_{AXES.loc[axis, 'signal']}", weighting or AXES.loc[axis, "weighting"])
+        return self._sums[key]
+
+    def rms(self, occupant, axis):
+        n, s2, _, _ = self._stat(occupant, axis)
+        return float(np.sqrt(s2 / n))
+
+    def fourth(self, occupant, axis):
+        n, _, s4, _ = self._stat(occupant, axis)
+        return float((s4 / n) ** 0.25)
+
+    def crest(self, occupant, axis):
+        n, s2, _, peak = self._stat(occupant, axis)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return float(np.float64(peak) / np.sqrt(s2 / n))
+
+    def msdv(self, occupant, axis, weighting):
+        _, s2, _, _ = self._stat(occupant, axis, weighting)
+        return float(np.sqrt(s2 / self.fs))
+
+    def result(self):
+        """The impacts of the run: the keys and order of :data:`IMPACT_COLUMNS`.
+
+        Raises
+        ------
+        ValueError
+            No block was added, or the run did not both enter and leave the
+            profile (the message of :func:`profile_window`).
+        """
+        if self.fs is None:
+            raise ValueError("no block was added: stream a run into add() first")
+        if self._held is not None:
+            self._finish_steps()
+        self._weigh(self._pending_inside.size)  # the run's end: the whole record's end too
+        t_in, t_out = self._entry, self._exit
+        if not (self._first_time <= t_in < t_out <= self._last[0]):
+            raise ValueError(
+                f"profile entry/exit times ({t_in:g} s, {t_out:g} s) are not an "
+                f"interval inside the run ({self._first_time:g} s to {self._last[0]:g} s)")
+        m = self._meta
+        out = _energy_terms(self._work, self._at_entry[0], self._at_exit[0], self._at_entry[1],
+                            self._at_exit[1], m["mass"])
+        out.update(_safety_per_km(list(self._distances), SAFETY_THRESHOLDS, m["front"], m["length"]))
+        out.update(_dlc_groups(np.sqrt(self._force_m2 / self._force_n) / m["static"], m["names"]))
+        return _summary(out, self, self.exposure_h)
 
 
 def _check_occupant(occupant):

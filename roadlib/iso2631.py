@@ -156,6 +156,7 @@ __all__ = [
     "response",
     "weight",
     "weighting_sos",
+    "settling_time",
     "weighted_rms",
     "rms",
     "crest_factor",
@@ -371,11 +372,25 @@ def _as_signal(signal, axis, name="signal"):
 
 
 @lru_cache(maxsize=None)
-def _settling_time(weighting):
-    """Seconds for the slowest pole's envelope to decay by 1e9 (s).
+def settling_time(weighting):
+    """Memory of a weighting filter: seconds for its slowest pole's envelope to decay by 1e9.
 
+    :func:`weight` pads each record by this long (so that its FFT is a
+    linear convolution), and the same number of seconds of past input is all
+    a block of a streamed record needs in front of it to be weighted as if
+    the whole record had been (:class:`roadlib.impacts.OnlineSummary`).
     1e9 rather than 1e6: the cascade's nearly equal poles (Wf) give the tail
     a polynomial factor, and the extra padding is cheap.
+
+    Parameters
+    ----------
+    weighting : str
+        One of :data:`WEIGHTINGS`.
+
+    Returns
+    -------
+    float
+        s (about 12 s for Wk, Wd and Wc, 58 s for Wf).
     """
     rates = []
     for _, denominator, _ in _stages(weighting):
@@ -484,7 +499,7 @@ def weight(signal, fs, weighting, axis=-1, method="fft"):
     from scipy.fft import irfft, next_fast_len, rfft
 
     n = a.shape[axis]
-    pad = int(math.ceil(_settling_time(weighting) * fs))
+    pad = int(math.ceil(settling_time(weighting) * fs))
     nfft = next_fast_len(n + pad, real=True)
     h = _bin_response(weighting, fs, nfft)
     shape = [1] * a.ndim

@@ -154,6 +154,7 @@ References
 from __future__ import annotations
 
 import copy
+import dataclasses
 import sys
 import time as _time
 import types
@@ -735,7 +736,7 @@ def simulate(profile, speed_kmh: float = 100.0, params: TruckParameters | None =
              max_settle_s: float | None = None, time_step: float | None = None,
              stop_speed_kmh: float | None = None, max_time_s: float | None = None,
              keep_states: bool = False, record_every: int = 1, tyre: str | None = None,
-             engine: str = "compiled") -> TruckResult:
+             engine: str = "compiled", on_block=None, block_s: float = 30.0) -> TruckResult:
     """Run the truck over a two-track profile at constant cruise speed.
 
     Parameters
@@ -773,6 +774,18 @@ def simulate(profile, speed_kmh: float = 100.0, params: TruckParameters | None =
         (:mod:`roadlib.truck.kernel`), or the numpy reference it is tested
         against (the same arithmetic; 3.8x slower with the ring tyre, 2.4x with
         the point tyre, ``benchmarks/bench_truck.py``).
+    on_block : callable, optional
+        Stream the run instead of keeping it: every ``block_s`` of simulated
+        time, ``on_block(block)`` receives a :class:`TruckResult` of that
+        span alone (its ``time`` from the run's start; ``profile_entry_time``
+        and ``profile_exit_time`` as known at the block's end, nan until the
+        axle has crossed; ``info["rear_axle_x"]``, m), and its arrays are then
+        dropped, so memory no longer grows with the profile's length
+        (:class:`roadlib.impacts.OnlineSummary` reduces the blocks to the
+        impacts). The returned result then has no samples (empty ``time``,
+        ``signals`` and forces) but the run's entry and exit times.
+    block_s : float
+        Simulated seconds per block with ``on_block`` (default 30).
 
     Returns
     -------
@@ -840,6 +853,15 @@ def simulate(profile, speed_kmh: float = 100.0, params: TruckParameters | None =
     if every < 1:
         raise ValueError("record_every must be a positive integer")
     n_rec = (n_max - 1) // every + 1
+    stream = on_block is not None
+    if stream and keep_states:
+        raise ValueError("keep_states needs the whole run: it cannot be combined with on_block")
+    # rows kept in memory: all of them, or (streaming) one block after the
+    # `hist` rows of the block before that the end-of-run check looks back on
+    hist = 125 // every + 1 if stream else 0
+    block_rows = max(1, int(round(positive_number(block_s, "block_s", "s") / (dt * every)))) if stream else n_rec
+    block_rows = min(block_rows, n_rec)
+    rows = hist + block_rows
     reach = V * t_end_max * (1.3 if drive else 1.0) + 5.0
     ring_on = f.ring
     road = _road_table(profile, f.p0[:f.n].min() - 5.0, f.p0[:f.n].max() + reach,
@@ -877,22 +899,33 @@ def simulate(profile, speed_kmh: float = 100.0, params: TruckParameters | None =
     max_compression = 0.25
     stop_speed = None if stop_speed_kmh is None else stop_speed_kmh / 3.6
 
-    q_h = np.empty((n_rec, nv))
-    v_h = np.empty((n_rec, nv))
-    a_h = np.empty((n_rec, nv))
-    ap_h = np.empty((n_rec, nv))  # acceleration of the step before (gives the leapfrog state)
-    fz_h = np.empty((n_rec, n))
-    ux_h = np.empty((n_rec, n))
-    uy_h = np.empty((n_rec, n))
-    ctrl_h = np.empty((n_rec, 2))  # total drive torque, steer angle
-    clip_h = np.zeros(n_rec)  # tread energy lost at the friction limit, J per step
+    q_h_b = np.empty((rows, nv))
+    v_h_b = np.empty((rows, nv))
+    a_h_b = np.empty((rows, nv))
+    ap_h_b = np.empty((rows, nv))  # acceleration of the step before (gives the leapfrog state)
+    fz_h_b = np.empty((rows, n))
+    ux_h_b = np.empty((rows, n))
+    uy_h_b = np.empty((rows, n))
+    ctrl_h_b = np.empty((rows, 2))  # total drive torque, steer angle
+    clip_h_b = np.zeros(rows)  # tread energy lost at the friction limit, J per step
     if ring_on:
         rt = f.rt
         # ring states, rows u_x, u_z, phi (of t_k), v_x, v_z, omega (leapfrog, of t_k - dt/2)
         ring = np.array(ss["ring"], float)
         ar_prev = np.zeros((3, n))
         G_wheel = np.ascontiguousarray(np.vstack([f.G[:n], f.G[3 * n:4 * n], f.G[4 * n:5 * n]]))
-        ring_h = np.empty((n_rec, 9, n))  # per sample: the six states and the accelerations before
+        ring_h_b = np.empty((rows, 9, n))  # per sample: the six states and the accelerations before
+    if not ring_on:
+        ring_h_b = np.empty((rows, 1, 1))
+
+    def views():  # the rows the loop writes into, the block's row 0 first
+        return (q_h_b[hist:], v_h_b[hist:], a_h_b[hist:], ap_h_b[hist:], fz_h_b[hist:], ux_h_b[hist:],
+                uy_h_b[hist:], ctrl_h_b[hist:], clip_h_b[hist:], ring_h_b[hist:])
+
+    q_h, v_h, a_h, ap_h, fz_h, ux_h, uy_h, ctrl_h, clip_h, ring_h = views()
+    k0 = 0  # first step of the block in the buffers
+    have_hist = 0  # rows of the block before kept in front of it
+    crossings = _Crossings(float(profile.length))
     model, data = tm.model, tm.model.createData()
     aba = pin.aba
     air_t = np.zeros(6)
@@ -922,7 +955,8 @@ def simulate(profile, speed_kmh: float = 100.0, params: TruckParameters | None =
         ctl[kernel.CTL_HUB] = t_hub
         tw = np.zeros((kernel.N_TW, n))
         ring_c = np.zeros((9, n))
-        ring_terms_h = np.empty((n_rec if ring_on else 1, 7))
+        ring_terms_b = np.empty((rows if ring_on else hist + 1, 7))
+        ring_terms_h = ring_terms_b[hist:]
         if ring_on:
             ring_c[:6] = ring
         if not (ring_on and keep_states):  # the ring's energy terms are booked by the kernel
@@ -936,10 +970,23 @@ def simulate(profile, speed_kmh: float = 100.0, params: TruckParameters | None =
         if status:
             raise IndexError("tyre position outside the road table")
         for k in range(n_max):
+            if k - k0 == block_rows * every:  # streaming: hand the full block on, start the next
+                samples = (k - k0) // every
+                _stream_block(on_block, crossings, tm, f, road, ss, profile, speed_kmh, dt, every, k0, samples,
+                              (q_h, v_h, a_h, ap_h, fz_h, ux_h, uy_h, ctrl_h, clip_h),
+                              (ring_terms_h if compiled else ring_h) if ring_on else None, ix, name)
+                for buf in (q_h_b, v_h_b, a_h_b, ap_h_b, fz_h_b, ux_h_b, uy_h_b, ctrl_h_b, clip_h_b, ring_h_b):
+                    buf[:hist] = buf[samples:samples + hist]
+                clip_h_b[hist:] = 0.0
+                if compiled and ring_on:
+                    ring_terms_b[:hist] = ring_terms_b[samples:samples + hist]
+                have_hist = hist
+                k0 = k  # (the loop and the kernel write through views of the same buffers)
+            kl = k - k0
             if compiled:
                 a = aba(model, data, q, ve, Qc)
-                status = kernel.advance(k, every, a, q, v, *args_state, *kin.advance_args, k == n_max - 1)
-                kr = k // every
+                status = kernel.advance(kl, every, a, q, v, *args_state, *kin.advance_args, k == n_max - 1)
+                kr = kl // every
                 vf = v[0]
                 delta_max = ctl[kernel.CTL_DMAX]
             else:
@@ -952,7 +999,7 @@ def simulate(profile, speed_kmh: float = 100.0, params: TruckParameters | None =
                 else:
                     Q, F, gv, fz, delta, slope, psi, _ = f.evaluate(q, ve, ux, uy, t_hub, steer, road)
                 a = aba(model, data, q, ve, Q)
-                kr, rem = divmod(k, every)
+                kr, rem = divmod(kl, every)
                 if rem == 0:
                     q_h[kr] = q
                     v_h[kr] = ve
@@ -1039,13 +1086,14 @@ def simulate(profile, speed_kmh: float = 100.0, params: TruckParameters | None =
                     end_step = kr + 1
                     break
                 if max_time_s is None and k >= exit_step + settle_steps and k % 125 == 0:
-                    if np.abs(v_h[max(kr - 125 // every, 0):kr + 1][:, vib]).max() < 5e-3:
+                    lo = max(hist + kr - 125 // every, hist - have_hist)
+                    if np.abs(v_h_b[lo:hist + kr + 1][:, vib]).max() < 5e-3:
                         end_step = kr + 1
                         break
             if status:  # the kernel's forces of the next step read outside the road table
                 raise IndexError("tyre position outside the road table")
         else:
-            end_step = n_rec
+            end_step = n_rec - k0 // every
     except (_Fail, IndexError) as exc:
         # IndexError: a tyre left the road table between two checks (the
         # state ran away faster than the checks every 25 steps could see)
@@ -1055,12 +1103,18 @@ def simulate(profile, speed_kmh: float = 100.0, params: TruckParameters | None =
         x_front = f.axle_x0[0] + (q[ix] - f.q_op[ix])
         raise TruckSimulationError(reason, t, x_front, name) from None
     wall = _time.perf_counter() - wall0
-    _check_suspension_travel(f, q_h[:end_step], dt * every, ix, name)
     ring_in = None
     if ring_on:  # the compiled step booked the ring's energy terms itself
         ring_in = ring_terms_h[:end_step] if compiled else ring_h[:end_step]
+    if stream:
+        last = _stream_block(on_block, crossings, tm, f, road, ss, profile, speed_kmh, dt, every, k0, end_step,
+                             (q_h, v_h, a_h, ap_h, fz_h, ux_h, uy_h, ctrl_h, clip_h), ring_in, ix, name)
+        info = dict(last.info, steps=k0 + end_step * every, rear_axle_x=np.empty(0))
+        return dataclasses.replace(last, time=last.time[:0], signals=last.signals.iloc[:0],
+                                   tyre_normal_forces=last.tyre_normal_forces.iloc[:0], wall_time=wall, info=info)
+    _check_suspension_travel(f, q_h[:end_step], dt * every, ix, name)
     result = _assemble_result(tm, f, road, ss, profile, speed_kmh, dt, end_step, q_h, v_h, a_h, ap_h, fz_h, ux_h, uy_h,
-                              ctrl_h, clip_h, wall, name, every, ring_in)
+                              ctrl_h, clip_h, wall, name, every, ring_in, crossings=crossings)
     if keep_states:
         result.info["states"] = dict(q=q_h[:end_step], v=v_h[:end_step], a=a_h[:end_step], q_op=f.q_op.copy(),
                                      ux=ux_h[:end_step], uy=uy_h[:end_step], model=tm, forces=f, road=road)
@@ -1139,7 +1193,45 @@ def _check_grade(profile, wheelbase, name):
             f"{MAX_GRADE * 100:g} % (elevations in the wrong unit?)", 0.0, x, name)
 
 
-def _check_suspension_travel(f, q, dt, ix, name):
+class _Crossings:
+    """Profile entry and exit times of a run, found block by block.
+
+    Entry: the front axle passing x = 0; exit: the last axle passing the
+    profile's end; each linearly interpolated between the samples either
+    side (nan until it happens). Fed the whole run at once it is
+    ``np.interp`` over the run, as before streaming existed.
+    """
+
+    def __init__(self, length):
+        self.length = length
+        self.entry = float("nan")
+        self.exit = float("nan")
+        self._last = None  # the previous block's last sample: time, front x, rear x
+
+    def update(self, t, front, rear):
+        if not len(t):
+            return
+        if self._last is not None:
+            t, front, rear = (np.concatenate([[a], b]) for a, b in zip(self._last, (t, front, rear)))
+        if np.isnan(self.entry) and front[-1] > 0:
+            self.entry = float(np.interp(0.0, front, t))
+        if np.isnan(self.exit) and rear[-1] > self.length:
+            self.exit = float(np.interp(self.length, rear, t))
+        self._last = (t[-1], front[-1], rear[-1])
+
+
+def _stream_block(on_block, crossings, tm, f, road, ss, profile, speed_kmh, dt, every, k0, samples, recorded,
+                  ring, ix, name):
+    """Assemble rows ``[0, samples)`` of the buffers (the steps from ``k0``) and hand them on."""
+    q_h, v_h, a_h, ap_h, fz_h, ux_h, uy_h, ctrl_h, clip_h = recorded
+    _check_suspension_travel(f, q_h[:samples], dt * every, ix, name, t0=k0 * dt)
+    block = _assemble_result(tm, f, road, ss, profile, speed_kmh, dt, samples, *recorded, 0.0, name, every,
+                             None if ring is None else ring[:samples], crossings=crossings, row0=k0 // every)
+    on_block(block)
+    return block
+
+
+def _check_suspension_travel(f, q, dt, ix, name, t0=0.0):
     """Fail a run whose suspension went past the end of its bump-stop curve.
 
     Each side may travel ``bump_stop_clearance`` to its stop plus the last
@@ -1160,7 +1252,7 @@ def _check_suspension_travel(f, q, dt, ix, name):
             f"axle {row // 2 + 1} {side} suspension travelled {travel[k].max() * 1000:.0f} mm "
             f"from its static position, beyond the end of its bump-stop curve "
             f"({limit * 1000:.0f} mm): outside what the model represents",
-            k * dt, x_front, name)
+            t0 + k * dt, x_front, name)
 
 
 def _point_jacobians(tm, q_op, names):
@@ -1266,11 +1358,11 @@ def _powers(tm, f, dt, q, v, vm, gv, gm, fz, ux, uy, torque, clip, delta, slope,
 
 
 def _assemble_result(tm, f, road, ss, profile, speed_kmh, dt, N, q_h, v_h, a_h, ap_h, fz_h, ux_h, uy_h, ctrl_h,
-                     clip_h, wall, name, every=1, ring=None):
+                     clip_h, wall, name, every=1, ring=None, crossings=None, row0=0):
     q, v, a = q_h[:N], v_h[:N], a_h[:N]
     v_state = v - 0.5 * dt * ap_h[:N]  # leapfrog velocities, of t - dt/2
     v_mid = v_state + 0.5 * dt * a
-    t = np.arange(N) * dt * every
+    t = (row0 + np.arange(N)) * dt * every  # as the whole run's rows
     dof = tm.dof
     n = f.n
     ix = dof["frame_x"]
@@ -1359,11 +1451,12 @@ def _assemble_result(tm, f, road, ss, profile, speed_kmh, dt, N, q_h, v_h, a_h, 
     signals = pd.DataFrame(sig, index=index)
     forces = pd.DataFrame(fz_h[:N], index=index, columns=list(TYRE_NAMES))
     length = float(profile.length)
-    entry = float(np.interp(0.0, axle_x[:, 0], t)) if axle_x[-1, 0] > 0 else float("nan")
-    exit_ = float(np.interp(length, axle_x[:, -1], t)) if axle_x[-1, -1] > length else float("nan")
+    crossings = _Crossings(length) if crossings is None else crossings
+    crossings.update(t, axle_x[:, 0], axle_x[:, -1])
+    entry, exit_ = crossings.entry, crossings.exit
     static = pd.Series(ss["tyre_loads"], index=list(TYRE_NAMES), name="static_normal_force")
     info = dict(time_step=dt, steps=N * every, steps_per_sample=every, steady_state_residual=ss["residual"], nv=tm.nv,
-                frame_com_x=tm.frame_com_x, trailer_com_x=tm.trailer_com_x)
+                frame_com_x=tm.frame_com_x, trailer_com_x=tm.trailer_com_x, rear_axle_x=axle_x[:, -1])
     return TruckResult(time=t, fs=1.0 / (dt * every), tyre_names=TYRE_NAMES, tyre_normal_forces=forces,
                        static_tyre_normal_forces=static, total_mass=tm.total_mass, profile_length=length,
                        speed_kmh=float(speed_kmh), profile_entry_time=entry, profile_exit_time=exit_,
