@@ -565,7 +565,8 @@ class OnlineSummary:
     on_block=summary.add)``, then call :meth:`result`. Nothing grows with
     the run's length: per weighted signal it keeps the last
     :func:`roadlib.iso2631.settling_time` seconds of input (to weight the
-    next block as the whole record would have been) and running sums (n,
+    next block as the whole record would have been), the input not weighted
+    yet (up to :data:`WEIGH_S` plus :data:`LOOKAHEAD_S`) and running sums (n,
     Σa², Σa⁴, max |a|); per tyre the running mean and sum of squared
     deviations of its normal force (Chan's pairwise update) and the
     distances of eq. (5); for the energy, the trapezoidal integral and the
@@ -599,6 +600,10 @@ class OnlineSummary:
 
     #: Seconds of input awaited after a sample before it is weighted (see above).
     LOOKAHEAD_S = 2.0
+    #: Seconds of input weighted at once (at least): each weighting also runs over
+    #: the settling time before it, so short blocks are gathered first (a run
+    #: shorter than this is weighted once, at :meth:`result`, as by summarize).
+    WEIGH_S = 60.0
 
     def __init__(self, exposure_h=6.0):
         if not exposure_h > 0:
@@ -651,7 +656,9 @@ class OnlineSummary:
         for key in self._keys:
             self._pending[key] = np.concatenate([self._pending[key], signals[key[0]].to_numpy(float)])
         self._pending_inside = np.concatenate([self._pending_inside, inside])
-        self._weigh(self._pending_inside.size - int(np.ceil(self.LOOKAHEAD_S * self.fs)))
+        ahead = int(np.ceil(self.LOOKAHEAD_S * self.fs))
+        if self._pending_inside.size >= ahead + self.WEIGH_S * self.fs:
+            self._weigh(self._pending_inside.size - ahead)
         forces = block.tyre_normal_forces[self._meta["names"]].to_numpy(float)
         self._reduce_forces(forces[inside])
         speed = signals["frame_vx"].to_numpy(float)[inside]

@@ -344,6 +344,10 @@ def _evaluate(profile, profile_id, speed_kmh, params, exposure_h, simulate,
     start = time.perf_counter()
     outcome = {"profile_id": profile_id, "status": "ok", "values": {}}
     try:
+        # the default run is streamed and reduced online, so that its memory
+        # does not grow with the profile's length (a time series kept, or an
+        # injected simulate or summarize, needs the whole run)
+        streamed = simulate is None and summarize is None and not keep_timeseries
         if simulate is None:
             # (not "from roadlib.truck import simulate": once the submodule
             # roadlib.truck.simulate is imported, that name is the module)
@@ -355,13 +359,21 @@ def _evaluate(profile, profile_id, speed_kmh, params, exposure_h, simulate,
             kwargs["params"] = params
         if tyre is not None:
             kwargs["tyre"] = tyre
-        result = simulate(profile, **kwargs)
-        _check_speed_held(result, speed_kmh)
-        outcome["values"] = {k: _plain(v) for k, v in
-                             summarize(result, exposure_h=exposure_h).items()}
-        if keep_timeseries:
-            outcome["timeseries"] = _timeseries(result)
-        del result
+        if streamed:
+            from roadlib.impacts import OnlineSummary
+
+            online = OnlineSummary(exposure_h=exposure_h)
+            simulate(profile, on_block=online.add, **kwargs)
+            _check_mean_speed(online.mean_speed * 3.6, speed_kmh)
+            outcome["values"] = {k: _plain(v) for k, v in online.result().items()}
+        else:
+            result = simulate(profile, **kwargs)
+            _check_speed_held(result, speed_kmh)
+            outcome["values"] = {k: _plain(v) for k, v in
+                                 summarize(result, exposure_h=exposure_h).items()}
+            if keep_timeseries:
+                outcome["timeseries"] = _timeseries(result)
+            del result
     except MemoryError:
         raise  # not a property of the profile: let the scheduler retry it
     except Exception as error:  # a failed run must not stop the study
@@ -395,9 +407,14 @@ def _check_speed_held(result, speed_kmh):
                   & (time_s <= result.profile_exit_time))
     except (AttributeError, KeyError, TypeError):
         return
-    if not window.any():
+    if window.any():
+        _check_mean_speed(float(speed[window].mean()) * 3.6, speed_kmh)
+
+
+def _check_mean_speed(mean_kmh, speed_kmh):
+    """Raise RunError if the mean speed on the profile (km/h; nan: unknown) missed the target."""
+    if np.isnan(mean_kmh):
         return
-    mean_kmh = float(speed[window].mean()) * 3.6
     miss = abs(mean_kmh - speed_kmh) / speed_kmh
     if not miss <= SPEED_TOLERANCE:
         raise RunError(f"mean speed on the profile {mean_kmh:.1f} km/h misses the "

@@ -102,9 +102,10 @@ def test_streamed_run_with_sparse_recording(params, rough):
     assert blocks[0].fs == ref.fs == 250.0
 
 
-@pytest.mark.parametrize("block_s", [1.7, 9.0, 1000.0])
-def test_online_summary_of_a_streamed_run_is_summarize_of_the_whole(params, rough, whole, block_s):
+@pytest.mark.parametrize("block_s,weigh_s", [(1.7, 0.0), (1.7, 5.0), (9.0, 0.0), (1000.0, OnlineSummary.WEIGH_S)])
+def test_online_summary_of_a_streamed_run_is_summarize_of_the_whole(params, rough, whole, block_s, weigh_s):
     online = OnlineSummary()
+    online.WEIGH_S = weigh_s  # 0: weigh every block as it comes
     simulate(rough, params=params, on_block=online.add, block_s=block_s)
     ref = summarize(whole)
     got = online.result()
@@ -141,6 +142,7 @@ def test_online_summary_at_awkward_block_boundaries(whole):
     sizes += [i_out - 1 - sum(sizes), 1, 1, 1, 1, 7, len(whole.time)]
     for cut in (sizes, [1] * 3 + [len(whole.time)], [len(whole.time)]):
         online = OnlineSummary(exposure_h=2.0)
+        online.WEIGH_S = 0.0
         for block in _cut(whole, cut):
             online.add(block)
         _assert_impacts_agree(online.result(), summarize(whole, exposure_h=2.0))

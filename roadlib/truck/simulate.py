@@ -736,7 +736,7 @@ def simulate(profile, speed_kmh: float = 100.0, params: TruckParameters | None =
              max_settle_s: float | None = None, time_step: float | None = None,
              stop_speed_kmh: float | None = None, max_time_s: float | None = None,
              keep_states: bool = False, record_every: int = 1, tyre: str | None = None,
-             engine: str = "compiled", on_block=None, block_s: float = 30.0) -> TruckResult:
+             engine: str = "compiled", on_block=None, block_s: float = 10.0) -> TruckResult:
     """Run the truck over a two-track profile at constant cruise speed.
 
     Parameters
@@ -785,7 +785,8 @@ def simulate(profile, speed_kmh: float = 100.0, params: TruckParameters | None =
         impacts). The returned result then has no samples (empty ``time``,
         ``signals`` and forces) but the run's entry and exit times.
     block_s : float
-        Simulated seconds per block with ``on_block`` (default 30).
+        Simulated seconds per block with ``on_block`` (default 10: about
+        50 MB of arrays while a block is assembled at 1 kHz).
 
     Returns
     -------
