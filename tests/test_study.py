@@ -347,3 +347,30 @@ def test_bad_truck_parameter_file_fails_before_any_run(tmp_path):
         study.run(_bank(("a",)), params=broken, jobs=1, progress=False,
                   cache_dir=tmp_path / "cache")
     assert not list((tmp_path / "cache").rglob("*.json"))
+
+
+def test_default_runs_are_streamed_and_agree_with_the_whole_run(tmp_path, monkeypatch):
+    """Without a time series kept the study streams the run (memory bounded); with it, runs it whole."""
+    pytest.importorskip("roadlib.truck")
+    from roadlib import impacts
+
+    blocks = []
+    add = impacts.OnlineSummary.add
+    monkeypatch.setattr(impacts.OnlineSummary, "add", lambda self, block: (blocks.append(len(block.time)),
+                                                                           add(self, block))[1])
+    x = np.arange(2401) * 0.025
+    left = 0.005 * np.sin(2 * np.pi * x / 3.0)
+    bank = pd.DataFrame([{"profile_id": "wavy", "base_id": "wavy", "set": "MTQ",
+                          "profile": Profile(left, 0.8 * left, name="wavy")}])
+    streamed = study.run(bank, jobs=1, cache_dir=tmp_path / "a", progress=False)
+    assert len(blocks) >= 1 and sum(blocks) > 5000  # every sample of the run went through add()
+    n_blocks = len(blocks)
+    whole = study.run(bank, jobs=1, cache_dir=tmp_path / "b", progress=False, out=tmp_path / "w.parquet",
+                      save_timeseries=["wavy"])
+    assert len(blocks) == n_blocks  # the run kept whole did not stream
+    for col in impacts.IMPACT_COLUMNS["name"]:
+        a, b = streamed.loc[0, col], whole.loc[0, col]
+        if isinstance(b, str):
+            assert a == b, col
+        else:
+            assert a == pytest.approx(b, rel=1e-7, abs=1e-12), col
