@@ -6,7 +6,9 @@ Runs, each in a fresh process (so that its peak resident memory is its own):
   (:func:`roadlib.synth.random_profile`) through
   ``simulate(profile, on_block=OnlineSummary().add)`` at 100 km/h, and
   prints the wall time, the simulated time, the real-time factor, a few of
-  the impacts and the peak resident memory (``VmHWM``);
+  the impacts and the peak resident memory of the run (``VmHWM``, reset
+  after the profile is made, so it counts the profile held but not the
+  transient of generating it);
 * the same for ``--whole-km`` (default 10) km kept whole
   (``summarize(simulate(profile))``), the way before streaming, for
   comparison (the issue measured 1.41 GB at 10 km).
@@ -39,6 +41,16 @@ def _peak_mib():
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
 
+def _reset_peak():
+    """Start the high-water mark afresh (Linux: ``5`` to ``clear_refs``); False where it cannot."""
+    try:
+        with open("/proc/self/clear_refs", "w") as f:
+            f.write("5")
+        return True
+    except OSError:
+        return False
+
+
 def child(km, stream, block_s):
     from roadlib.impacts import OnlineSummary, summarize
     from roadlib.synth import random_profile
@@ -48,10 +60,11 @@ def child(km, stream, block_s):
     profile = random_profile(km * 1000.0, gd_n0="B", seed=7, name=f"bench-{km:g}km")
     t_profile = time.perf_counter() - t0
     before = _peak_mib()
+    reset = _reset_peak()  # the run's own peak, the profile held, not the transient of making it
     t0 = time.perf_counter()
     if stream:
         online = OnlineSummary()
-        run = simulate(profile, on_block=online.add, block_s=block_s)
+        run = simulate(profile, on_block=online.add, **({} if block_s is None else {"block_s": block_s}))
         values, blocks = online.result(), online.blocks
     else:
         run = simulate(profile)
@@ -59,13 +72,13 @@ def child(km, stream, block_s):
     wall = time.perf_counter() - t0
     simulated = run.info["steps"] * run.info["time_step"]
     print(json.dumps(dict(km=km, stream=stream, wall=wall, simulated=simulated, profile_s=t_profile,
-                          peak_before_run=before, peak=_peak_mib(), blocks=blocks, loop=run.wall_time,
+                          peak_before_run=before, peak=_peak_mib(), reset=reset, blocks=blocks, loop=run.wall_time,
                           energy=values["energy"], comfort=values["driver_comfort"],
                           dlc_drive=values["dlc_drive"])))
 
 
 def _measure(km, stream, block_s):
-    out = subprocess.run([sys.executable, __file__, "--child", str(km), str(int(stream)), str(block_s)],
+    out = subprocess.run([sys.executable, __file__, "--child", str(km), str(int(stream)), str(block_s or 0)],
                          capture_output=True, text=True, check=True)
     return json.loads(out.stdout.strip().splitlines()[-1])
 
@@ -74,19 +87,22 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--km", type=float, default=100.0, help="length of the streamed run, km")
     ap.add_argument("--whole-km", type=float, default=10.0, help="length of the run kept whole, km (0: skip)")
-    ap.add_argument("--block-s", type=float, default=60.0, help="simulated seconds per block")
+    ap.add_argument("--block-s", type=float, default=None,
+                    help="simulated seconds per block (default: simulate's)")
     ap.add_argument("--child", nargs=3, help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     if args.child:
-        child(float(args.child[0]), bool(int(args.child[1])), float(args.child[2]))
+        child(float(args.child[0]), bool(int(args.child[1])), float(args.child[2]) or None)
         return
     runs = [(args.km, True)] + ([(args.whole_km, False)] if args.whole_km > 0 else [])
     for km, stream in runs:
         r = _measure(km, stream, args.block_s)
-        how = f"streamed in {r['blocks']} blocks of {args.block_s:g} s" if stream else "kept whole"
+        how = f"streamed in {r['blocks']} blocks" if stream else "kept whole"
         print(f"{km:g} km at 100 km/h, {how}: wall {r['wall']:.0f} s ({r['simulated']:.0f} s simulated, "
               f"{r['simulated'] / r['wall']:.1f}x real time; time loop {r['loop']:.0f} s); peak resident memory "
-              f"{r['peak']:.0f} MiB ({r['peak_before_run']:.0f} MiB with the profile made, before the run)"
+              f"{r['peak']:.0f} MiB ("
+              + (f"the run's own, the profile held; making the profile peaked at {r['peak_before_run']:.0f} MiB)"
+                 if r["reset"] else f"of the process; {r['peak_before_run']:.0f} MiB with the profile made)")
               + (f"; target < {TARGET_MIB:.0f} MiB: {'met' if r['peak'] < TARGET_MIB else 'NOT met'}"
                  if stream else ""))
         print(f"    energy {r['energy'] / 1e6:.2f} MJ, driver comfort {r['comfort']:.3f} m/s2, "

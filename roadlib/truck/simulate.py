@@ -1152,9 +1152,9 @@ class _KernelInputs:
             par[kernel.KRES], par[kernel.CRES] = rt.residual_stiffness, rt.residual_damping
             par[kernel.KXS] = rt.slip_stiffness / rt.relaxation_length
             par[kernel.M_RING], par[kernel.J_RING], par[kernel.GRAVITY] = rt.ring_mass, rt.ring_spin_inertia, rt.gravity
-            road3 = np.vstack([road.spline_a, road.spline_b, road.spline_c])
-        else:
-            road3 = np.vstack([road.height, road.dheight, road.slope])
+            if not road.smooth:
+                raise AssertionError("the ring tyre reads the smooth (spline) road table")
+        road3 = road.table  # height, step and slope rows, or the spline's (the time step knows which)
         ipar = np.zeros(kernel.N_IPAR, dtype=np.intp)
         ipar[kernel.I_N], ipar[kernel.I_DRAG], ipar[kernel.I_HUB0] = n, f.i_drag, hub0
         ipar[kernel.I_IY], ipar[kernel.I_IYAW], ipar[kernel.I_RING] = iy, iyaw, int(f.ring)
@@ -1182,13 +1182,18 @@ def _check_grade(profile, wheelbase, name):
     lag = max(1, int(round(wheelbase / dx)))
     if profile.n <= lag:
         return
-    tracks = np.asarray(profile.tracks, float)
-    grade = np.abs(tracks[:, lag:] - tracks[:, :-lag]) / (lag * dx)
-    worst = np.unravel_index(int(np.argmax(grade)), grade.shape)
-    if grade[worst] > MAX_GRADE:
+    worst, steepest = (0, 0), -1.0
+    for side, track in enumerate((profile.left, profile.right)):  # a track at a time: long profiles
+        track = np.asarray(track, float)
+        grade = np.abs(track[lag:] - track[:-lag]) / (lag * dx)
+        i = int(np.argmax(grade))
+        if grade[i] > steepest:
+            worst, steepest = (side, i), float(grade[i])
+        del grade
+    if steepest > MAX_GRADE:
         x = worst[1] * dx  # along the profile from its start, as the run's positions
         raise TruckSimulationError(
-            f"the road rises or falls by {grade[worst] * 100:.3g} % over the "
+            f"the road rises or falls by {steepest * 100:.3g} % over the "
             f"{wheelbase:g} m wheelbase ({'left' if worst[0] == 0 else 'right'} "
             f"track, from x = {x:.2f} m); the model takes grades up to "
             f"{MAX_GRADE * 100:g} % (elevations in the wrong unit?)", 0.0, x, name)

@@ -196,18 +196,39 @@ class RoadTable:
         self.n = h.shape[1]
         self.x_end = self.x0 + (self.n - 1) * self.dx
         # flat tables with one guard sample so that index + 1 is always valid
-        self.height = np.concatenate([h[0], h[0, -1:], h[1], h[1, -1:]])
-        self.dheight = np.diff(self.height, append=self.height[-1])
-        self.slope = self.dheight * self.inv_dx  # of segment [i, i + 1]
+        height = np.concatenate([h[0], h[0, -1:], h[1], h[1, -1:]])
+        del h
         self.stride = self.n + 1
+        self.smooth = bool(smooth)
+        # the rows the time step reads, one (3, 2 (n + 1)) array handed to it without a copy
+        # (a 100 km profile: 190 MB): height, its step and slope, or the spline's a, b, c
+        self.table = np.empty((3, height.size))
         if smooth:
             # quadratic B-spline with the samples as control points: on the piece centred on
             # sample i, h = a + b t + c t^2 (t in [0, 1) from x_i - dx/2), slope continuous; at a
             # sample it gives (h[i-1] + 6 h[i] + h[i+1]) / 8, a smoothing over ~3 samples
-            hp = np.concatenate([self.height[:1], self.height, self.height[-1:]])
-            self.spline_a = 0.5 * (hp[:-2] + hp[1:-1])
-            self.spline_b = hp[1:-1] - hp[:-2]
-            self.spline_c = 0.5 * (hp[:-2] - 2.0 * hp[1:-1] + hp[2:])
+            hp = np.concatenate([height[:1], height, height[-1:]])
+            self.table[0] = 0.5 * (hp[:-2] + hp[1:-1])
+            self.table[1] = hp[1:-1] - hp[:-2]
+            self.table[2] = 0.5 * (hp[:-2] - 2.0 * hp[1:-1] + hp[2:])
+            del hp
+            self.spline_a, self.spline_b, self.spline_c = self.table
+            self.height = height
+        else:
+            self.table[0] = height
+            del height
+            self.height, self.dheight, self.slope = self.table
+            np.subtract(self.height[1:], self.height[:-1], out=self.dheight[:-1])
+            self.dheight[-1] = 0.0
+            np.multiply(self.dheight, self.inv_dx, out=self.slope)  # of segment [i, i + 1]
+
+    def __getattr__(self, name):
+        # a smooth table's step and slope rows, made only if asked for (the time step reads the spline)
+        if name in ("dheight", "slope") and self.__dict__.get("smooth"):
+            dheight = np.diff(self.height, append=self.height[-1])
+            self.__dict__["dheight"], self.__dict__["slope"] = dheight, dheight * self.inv_dx
+            return self.__dict__[name]
+        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
 
     def lookup(self, x, track_offset):
         """Enveloped height and its slope at positions ``x`` (m) on given tracks.
