@@ -41,6 +41,17 @@ def _peak_mib():
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
 
+def _rss_mib():
+    try:
+        with open("/proc/self/status") as status:
+            for line in status:
+                if line.startswith("VmRSS:"):
+                    return int(line.split()[1]) / 1024.0
+    except OSError:
+        pass
+    return float("nan")
+
+
 def _reset_peak():
     """Start the high-water mark afresh (Linux: ``5`` to ``clear_refs``); False where it cannot."""
     try:
@@ -61,6 +72,7 @@ def child(km, stream, block_s):
     t_profile = time.perf_counter() - t0
     before = _peak_mib()
     reset = _reset_peak()  # the run's own peak, the profile held, not the transient of making it
+    at_start = _rss_mib()
     t0 = time.perf_counter()
     if stream:
         online = OnlineSummary()
@@ -72,7 +84,7 @@ def child(km, stream, block_s):
     wall = time.perf_counter() - t0
     simulated = run.info["steps"] * run.info["time_step"]
     print(json.dumps(dict(km=km, stream=stream, wall=wall, simulated=simulated, profile_s=t_profile,
-                          peak_before_run=before, peak=_peak_mib(), reset=reset, blocks=blocks, loop=run.wall_time,
+                          peak_before_run=before, peak=_peak_mib(), reset=reset, at_start=at_start, blocks=blocks, loop=run.wall_time,
                           energy=values["energy"], comfort=values["driver_comfort"],
                           dlc_drive=values["dlc_drive"])))
 
@@ -101,7 +113,8 @@ def main(argv=None):
         print(f"{km:g} km at 100 km/h, {how}: wall {r['wall']:.0f} s ({r['simulated']:.0f} s simulated, "
               f"{r['simulated'] / r['wall']:.1f}x real time; time loop {r['loop']:.0f} s); peak resident memory "
               f"{r['peak']:.0f} MiB ("
-              + (f"the run's own, the profile held; making the profile peaked at {r['peak_before_run']:.0f} MiB)"
+              + (f"the run's own: {r['at_start']:.0f} MiB resident at its start, the libraries imported and the "
+                 f"profile held; making the profile peaked at {r['peak_before_run']:.0f} MiB)"
                  if r["reset"] else f"of the process; {r['peak_before_run']:.0f} MiB with the profile made)")
               + (f"; target < {TARGET_MIB:.0f} MiB: {'met' if r['peak'] < TARGET_MIB else 'NOT met'}"
                  if stream else ""))

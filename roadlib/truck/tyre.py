@@ -192,11 +192,17 @@ class RoadTable:
         if enveloping is None:
             def enveloping(track, step):
                 return envelope(track, step, envelope_length)
-        h = np.vstack([enveloping(left, dx), enveloping(right, dx)])
-        self.n = h.shape[1]
+        # flat tables with one guard sample so that index + 1 is always valid (built a
+        # track at a time, and the rows below in place: a 100 km profile's table is 250 MB)
+        h = enveloping(left, dx)
+        self.n = h.size
         self.x_end = self.x0 + (self.n - 1) * self.dx
-        # flat tables with one guard sample so that index + 1 is always valid
-        height = np.concatenate([h[0], h[0, -1:], h[1], h[1, -1:]])
+        height = np.empty(2 * (self.n + 1))
+        height[:self.n], height[self.n] = h, h[-1]
+        h = enveloping(right, dx)
+        if h.size != self.n:
+            raise ValueError(f"the tracks have {self.n} and {h.size} samples")
+        height[self.n + 1:-1], height[-1] = h, h[-1]
         del h
         self.stride = self.n + 1
         self.smooth = bool(smooth)
@@ -208,9 +214,14 @@ class RoadTable:
             # sample i, h = a + b t + c t^2 (t in [0, 1) from x_i - dx/2), slope continuous; at a
             # sample it gives (h[i-1] + 6 h[i] + h[i+1]) / 8, a smoothing over ~3 samples
             hp = np.concatenate([height[:1], height, height[-1:]])
-            self.table[0] = 0.5 * (hp[:-2] + hp[1:-1])
-            self.table[1] = hp[1:-1] - hp[:-2]
-            self.table[2] = 0.5 * (hp[:-2] - 2.0 * hp[1:-1] + hp[2:])
+            a, b, c = self.table  # a = (h[i-1] + h[i]) / 2, b = h[i] - h[i-1], c = (h[i-1] - 2 h[i] + h[i+1]) / 2
+            np.add(hp[:-2], hp[1:-1], out=a)
+            a *= 0.5
+            np.subtract(hp[1:-1], hp[:-2], out=b)
+            np.multiply(2.0, hp[1:-1], out=c)
+            np.subtract(hp[:-2], c, out=c)
+            c += hp[2:]
+            c *= 0.5
             del hp
             self.spline_a, self.spline_b, self.spline_c = self.table
             self.height = height
