@@ -463,7 +463,7 @@ def _run_processes(todo, make_task, jobs, retries):
     window = 2 * jobs
 
     def new_pool():
-        return ProcessPoolExecutor(max_workers=jobs, initializer=_watch_parent,
+        return ProcessPoolExecutor(max_workers=jobs, initializer=_init_worker,
                                    initargs=(os.getpid(),))
 
     pool = new_pool()
@@ -499,6 +499,39 @@ def _run_processes(todo, make_task, jobs, retries):
                 pool = new_pool()
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
+
+
+_BLAS_LIMIT = None
+
+
+def _init_worker(parent_pid):
+    """In a pool worker: one BLAS thread, and exit when the study process is gone."""
+    _one_blas_thread()
+    _watch_parent(parent_pid)
+
+
+def _one_blas_thread():
+    """Limit this process's BLAS libraries (OpenBLAS, MKL) to one thread.
+
+    ``jobs`` worker processes already share the cores, and OpenBLAS's idle
+    threads wait spinning: on the 2-core machine they took a third of the
+    CPU from the runs (the study's CPU time 3.0 s a profile with the default
+    threads, 2.0 s with one; ``benchmarks/bench_study.py``). Dask's workers
+    start with one BLAS thread already (its ``pre-spawn-environ``). Libraries
+    loaded later read the environment variables set here.
+    """
+    global _BLAS_LIMIT
+    for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ[var] = "1"
+    try:
+        from threadpoolctl import threadpool_limits
+    except ImportError:  # an environment without it: the limit for libraries loaded later only
+        return
+    import scipy.fft  # noqa: F401  (load what the runs use, so that the limit covers it)
+    import scipy.linalg  # noqa: F401
+    import scipy.signal  # noqa: F401
+
+    _BLAS_LIMIT = threadpool_limits(1, user_api="blas")  # kept: the limit holds while it lives
 
 
 def _watch_parent(parent_pid):

@@ -374,3 +374,25 @@ def test_default_runs_are_streamed_and_agree_with_the_whole_run(tmp_path, monkey
             assert a == b, col
         else:
             assert a == pytest.approx(b, rel=1e-7, abs=1e-12), col
+
+
+def report_blas_threads(profile, speed_kmh=100.0, **kwargs):
+    """An injected simulator that reports, as its failure, its process's BLAS threads."""
+    import threadpoolctl
+
+    threads = sorted({lib["num_threads"] for lib in threadpoolctl.threadpool_info()
+                      if lib["user_api"] == "blas"})
+    raise RuntimeError(f"blas threads {threads} pid {os.getpid()}")
+
+
+def test_worker_processes_run_one_blas_thread(tmp_path):
+    """jobs processes share the cores: each runs its BLAS on one thread (idle OpenBLAS threads spin)."""
+    pytest.importorskip("threadpoolctl")
+    x = np.arange(2401) * 0.025
+    bank = pd.DataFrame([{"profile_id": f"p{i}", "base_id": f"p{i}", "set": "MTQ",
+                          "profile": Profile(0.001 * np.sin(x + i), name=f"p{i}")} for i in range(2)])
+    table = study.run(bank, jobs=2, cache_dir=tmp_path, progress=False, simulate=report_blas_threads,
+                      summarize=fake_summarize)
+    statuses = table["status"].tolist()
+    assert all("blas threads [1] pid" in s for s in statuses), statuses
+    assert all(f"pid {os.getpid()}" not in s for s in statuses)  # they ran in the workers
