@@ -117,21 +117,13 @@ def speed(repeat):
 def peak_memory_child(length_km, method):
     """Run in a fresh interpreter: index one profile, print max RSS (MiB)
     after the imports, after building the profile, and after indexing."""
-    import resource
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    from _memory import status_mib
 
     from roadlib import indices
 
     def maxrss():
-        # VmHWM is this process's own high-water mark; ru_maxrss would keep
-        # the parent's across fork/exec on Linux
-        try:
-            with open("/proc/self/status") as status:
-                for line in status:
-                    if line.startswith("VmHWM:"):
-                        return int(line.split()[1]) / 1024
-        except OSError:
-            pass
-        return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+        return status_mib("VmHWM")
 
     imported = maxrss()
     p = make_profile(length_km, seed=3)

@@ -21,45 +21,15 @@ Target (issue 13): the 100 km run under 1 GiB.
 """
 import argparse
 import json
+import os
 import subprocess
 import sys
 import time
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from _memory import reset_peak, status_mib  # noqa: E402
+
 TARGET_MIB = 1024.0
-
-
-def _peak_mib():
-    try:
-        with open("/proc/self/status") as status:
-            for line in status:
-                if line.startswith("VmHWM:"):
-                    return int(line.split()[1]) / 1024.0
-    except OSError:
-        pass
-    import resource
-
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
-
-
-def _rss_mib():
-    try:
-        with open("/proc/self/status") as status:
-            for line in status:
-                if line.startswith("VmRSS:"):
-                    return int(line.split()[1]) / 1024.0
-    except OSError:
-        pass
-    return float("nan")
-
-
-def _reset_peak():
-    """Start the high-water mark afresh (Linux: ``5`` to ``clear_refs``); False where it cannot."""
-    try:
-        with open("/proc/self/clear_refs", "w") as f:
-            f.write("5")
-        return True
-    except OSError:
-        return False
 
 
 def child(km, stream, block_s):
@@ -70,9 +40,9 @@ def child(km, stream, block_s):
     t0 = time.perf_counter()
     profile = random_profile(km * 1000.0, gd_n0="B", seed=7, name=f"bench-{km:g}km")
     t_profile = time.perf_counter() - t0
-    before = _peak_mib()
-    reset = _reset_peak()  # the run's own peak, the profile held, not the transient of making it
-    at_start = _rss_mib()
+    before = status_mib("VmHWM")
+    reset = reset_peak()  # the run's own peak, the profile held, not the transient of making it
+    at_start = status_mib("VmRSS")
     t0 = time.perf_counter()
     if stream:
         online = OnlineSummary()
@@ -84,7 +54,7 @@ def child(km, stream, block_s):
     wall = time.perf_counter() - t0
     simulated = run.info["steps"] * run.info["time_step"]
     print(json.dumps(dict(km=km, stream=stream, wall=wall, simulated=simulated, profile_s=t_profile,
-                          peak_before_run=before, peak=_peak_mib(), reset=reset, at_start=at_start, blocks=blocks, loop=run.wall_time,
+                          peak_before_run=before, peak=status_mib("VmHWM"), reset=reset, at_start=at_start, blocks=blocks, loop=run.wall_time,
                           energy=values["energy"], comfort=values["driver_comfort"],
                           dlc_drive=values["dlc_drive"])))
 
