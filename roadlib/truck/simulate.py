@@ -166,6 +166,7 @@ import pinocchio as pin
 
 from .._checks import positive_number
 from . import kernel
+from .kinematics import Tree, energy_and_centre_of_mass
 from .model import DRIVE_AXLES, TYRE_NAMES, TruckModel, build_model, contact_jacobians
 from .parameters import DEFAULT_TYRE, TYRES, TruckParameters
 from .ring import RingTyre, ring_forces
@@ -1363,6 +1364,14 @@ def _powers(tm, f, dt, q, v, vm, gv, gm, fz, ux, uy, torque, clip, delta, slope,
     return out
 
 
+def _tree(tm):
+    """The model's tree as :mod:`roadlib.truck.kinematics` reads it, made once a model."""
+    tree = tm.__dict__.get("_kinematic_tree")
+    if tree is None:
+        tree = tm.__dict__["_kinematic_tree"] = Tree(tm.model)
+    return tree
+
+
 def _assemble_result(tm, f, road, ss, profile, speed_kmh, dt, N, q_h, v_h, a_h, ap_h, fz_h, ux_h, uy_h, ctrl_h,
                      clip_h, wall, name, every=1, ring=None, crossings=None, row0=0):
     q, v, a = q_h[:N], v_h[:N], a_h[:N]
@@ -1415,15 +1424,12 @@ def _assemble_result(tm, f, road, ss, profile, speed_kmh, dt, N, q_h, v_h, a_h, 
                              clip_h[:N] / every, delta, slope, ring).items():
         sig[f"power_{nm}"] = value
     # energies
-    model, data = tm.model, tm.model.createData()
-    ke = np.empty(N)
-    com = np.empty((N, 2))
-    com_v = np.empty(N)
-    for i in range(N):  # one kinematics pass per sample, at the leapfrog (energy) velocity
-        c = pin.centerOfMass(model, data, q[i], v_state[i])
-        com[i] = c[0], c[2]
-        com_v[i] = data.vcom[0][0]
-        ke[i] = pin.computeKineticEnergy(model, data)
+    model = tm.model
+    # one kinematics pass per sample, at the leapfrog (energy) velocity, compiled
+    # (Pinocchio's centerOfMass and computeKineticEnergy, one sample a call, cost 8 us a sample)
+    ke, com3, vcom3 = energy_and_centre_of_mass(_tree(tm), q, v_state)
+    com = com3[:, [0, 2]]
+    com_v = vcom3[:, 0].copy()
     # the centre of mass's speed at the output instants: linear in v, so add J_com (v - v_state)
     J_com_x = pin.jacobianCenterOfMass(model, model.createData(), f.q_op)[0]
     com_v += (v - v_state) @ J_com_x
