@@ -61,7 +61,8 @@ WORK = ROOT / "build" / "mutation"
 # shard -> (source file, test files, mutant-name patterns or None for all)
 MODULES = {
     # in the order of need of issue 16 (a --budget cuts the last ones first)
-    "impacts": ("roadlib/impacts.py", ["tests/test_impacts.py"], None),
+    # OnlineSummary (the streamed runs' impacts) is held to summarize by test_impacts_online
+    "impacts": ("roadlib/impacts.py", ["tests/test_impacts.py", "tests/test_impacts_online.py"], None),
     "synth": ("roadlib/synth.py", ["tests/test_synth.py", "tests/test_iso8608_class.py"], None),
     # (the compiled step, roadlib/truck/kernel.py, cannot carry mutmut's trampolines
     # through Numba; it is held to the numpy reference by tests/test_truck_kernel.py,
