@@ -148,6 +148,20 @@ def test_online_summary_at_awkward_block_boundaries(whole):
         _assert_impacts_agree(online.result(), summarize(whole, exposure_h=2.0))
 
 
+def test_online_summary_with_the_window_at_the_records_ends(whole):
+    """Entry at the first sample and exit at the last: eq. 5's one-sided steps at both ends count."""
+    forces = whole.tyre_normal_forces.copy()
+    forces.iloc[[0, 1, -2, -1]] = 0.0  # off the ground there, so that the end samples' steps count
+    ends = dataclasses.replace(whole, profile_entry_time=float(whole.time[0]),
+                               profile_exit_time=float(whole.time[-1]), tyre_normal_forces=forces)
+    for sizes in ([1, 1, len(whole.time)], [2, 5000, len(whole.time)], [len(whole.time) - 1, 1]):
+        online = OnlineSummary()
+        online.WEIGH_S = 0.0
+        for block in _cut(ends, sizes):
+            online.add(block)
+        _assert_impacts_agree(online.result(), summarize(ends))
+
+
 def test_online_summary_sees_a_profile_the_run_never_left(whole):
     online = OnlineSummary()
     cut = _cut(whole, [len(whole.time)])[0]
@@ -155,7 +169,9 @@ def test_online_summary_sees_a_profile_the_run_never_left(whole):
     online.add(dataclasses.replace(cut, time=cut.time[:stop], signals=cut.signals.iloc[:stop],
                                    tyre_normal_forces=cut.tyre_normal_forces.iloc[:stop],
                                    profile_exit_time=np.nan))
-    with pytest.raises(ValueError, match=r"entry/exit times .* are not an interval inside the run"):
+    last = f"{whole.time[stop - 1]:g} s"
+    with pytest.raises(ValueError, match=r"entry/exit times \([\d.]+ s, nan s\) are not an interval inside "
+                                         r"the run \(0 s to " + last + r"\)"):
         online.result()
 
 
