@@ -125,6 +125,23 @@ def _axis_rotation(axis, angle, out):
 
 
 @njit(cache=True)
+def _zyx_rotation(z, y, x, out, rz, ry, rx):
+    """``out = Rz(z) Ry(y) Rx(x)`` (Pinocchio's spherical ZYX joint); ``rz``, ``ry``, ``rx``: 3x3 scratch."""
+    _axis_rotation(2, z, rz)
+    _axis_rotation(1, y, ry)
+    _axis_rotation(0, x, rx)
+    for r in range(3):
+        for k in range(3):
+            out[r, k] = rz[r, 0] * ry[0, k] + rz[r, 1] * ry[1, k] + rz[r, 2] * ry[2, k]
+    for r in range(3):
+        for k in range(3):
+            rz[r, k] = out[r, 0] * rx[0, k] + out[r, 1] * rx[1, k] + out[r, 2] * rx[2, k]
+    for r in range(3):
+        for k in range(3):
+            out[r, k] = rz[r, k]
+
+
+@njit(cache=True)
 def _samples(kind, axis, parent, iq, rot, pos, mass, lever, inertia, q, v, kinetic, com, com_velocity):
     nj = kind.shape[0]
     oR = np.zeros((nj, 3, 3))
@@ -163,18 +180,7 @@ def _samples(kind, axis, parent, iq, rot, pos, mass, lever, inertia, q, v, kinet
                 _axis_rotation(axis[i], q[s, j], Rj)
                 wl[axis[i]] = v[s, j]
             elif kind[i] == SPHERICAL_ZYX:
-                _axis_rotation(2, q[s, j], tmp)
-                _axis_rotation(1, q[s, j + 1], Ry)
-                _axis_rotation(0, q[s, j + 2], Rx)
-                for r in range(3):
-                    for k in range(3):
-                        Rj[r, k] = tmp[r, 0] * Ry[0, k] + tmp[r, 1] * Ry[1, k] + tmp[r, 2] * Ry[2, k]
-                for r in range(3):
-                    for k in range(3):
-                        tmp[r, k] = Rj[r, 0] * Rx[0, k] + Rj[r, 1] * Rx[1, k] + Rj[r, 2] * Rx[2, k]
-                for r in range(3):
-                    for k in range(3):
-                        Rj[r, k] = tmp[r, k]
+                _zyx_rotation(q[s, j], q[s, j + 1], q[s, j + 2], Rj, tmp, Ry, Rx)
                 s1, c1 = np.sin(q[s, j + 1]), np.cos(q[s, j + 1])
                 s2, c2 = np.sin(q[s, j + 2]), np.cos(q[s, j + 2])
                 d0, d1, d2 = v[s, j], v[s, j + 1], v[s, j + 2]
