@@ -147,14 +147,13 @@ def _aba(kind, axis, parent, iq, rot, pos, I6, q, v, tau, gz, out, X, vel, cc, I
                     for e in range(6):
                         s += IA[i, r, e] * S3[e, c]
                     U3[i, r, c] = s
-            Dm = np.zeros((3, 3))
-            for a in range(3):
+            for a in range(3):  # D = S^T U, in the 3x3 scratch M
                 for b in range(3):
                     s = 0.0
                     for e in range(6):
                         s += S3[e, a] * U3[i, e, b]
-                    Dm[a, b] = s
-            Di = np.linalg.inv(Dm)
+                    M[a, b] = s
+            Di = np.linalg.inv(M)  # (the one allocation: the spherical joint's 3x3 inverse)
             for a in range(3):
                 s = tau[j + a]
                 for e in range(6):
@@ -277,7 +276,7 @@ def main():
     for _ in range(n):
         _aba(*args)
     t2 = time.perf_counter()
-    print(f"pin.aba {1e6 * (t1 - t0) / n:.1f} us a call; allocation-free prototype (with its Numba dispatch "
+    print(f"pin.aba {1e6 * (t1 - t0) / n:.1f} us a call; prototype (with its Numba dispatch "
           f"of {len(args)} arguments) {1e6 * (t2 - t1) / n:.1f} us")
 
 

@@ -668,10 +668,10 @@ class OnlineSummary:
         for name in drive_tyres(block):
             power += (signals[f"drive_omega_{name}"].to_numpy(float)
                       * signals[f"drive_torque_{name}"].to_numpy(float))
-        self._integrate(time, power, signals["com_vx"].to_numpy(float), signals["com_z"].to_numpy(float))
+        com_vx, com_z = signals["com_vx"].to_numpy(float), signals["com_z"].to_numpy(float)
+        self._integrate(time, power, com_vx, com_z)
         self._steps(time, signals["cab_x"].to_numpy(float), forces, inside)
-        self._last = (float(time[-1]), float(power[-1]), float(signals["com_vx"].iloc[-1]),
-                      float(signals["com_z"].iloc[-1]))
+        self._last = (float(time[-1]), float(power[-1]), float(com_vx[-1]), float(com_z[-1]))
 
     def _weigh(self, ready):
         """Weight the first ``ready`` pending samples of every signal and add them to the sums."""
@@ -740,22 +740,20 @@ class OnlineSummary:
 
     def _steps(self, time, cab_x, forces, inside):
         """Eq. (5)'s distances: each sample's step (x_{j+1} - x_{j-1}) / 2 once its successor is known."""
-        if self._held is not None:
-            x_before, x_held, f_held, in_held = self._held
-            x = np.concatenate([[x_before, x_held], cab_x]) if x_before is not None else \
-                np.concatenate([[x_held], cab_x])
+        if self._held is None:
+            before, x, f, win = None, cab_x, forces, inside
+        else:  # the held sample first; `before`, the one before it (None: the held one is the run's first)
+            before, x_held, f_held, in_held = self._held
+            x = np.concatenate([[x_held], cab_x])
             f = np.vstack([f_held, forces])
             win = np.concatenate([[in_held], inside])
-            if x_before is None:  # the run's first sample: one-sided
-                step = np.concatenate([[x[1] - x[0]], (x[2:] - x[:-2]) / 2])
-            else:
-                step = (x[2:] - x[:-2]) / 2
-        else:
-            x, f, win = cab_x, forces, inside
-            step = np.concatenate([[x[1] - x[0]], (x[2:] - x[:-2]) / 2]) if x.size > 1 else np.zeros(0)
-        # every sample but the last now has its step
+        # every sample of x but the last now has its step
+        xx = x if before is None else np.concatenate([[before], x])
+        step = (xx[2:] - xx[:-2]) / 2
+        if before is None and x.size > 1:  # x[0] is the run's first sample: one-sided
+            step = np.concatenate([[x[1] - x[0]], step])
         self._count(step, f[:step.size], win[:step.size])
-        self._held = (float(x[-2]) if x.size > 1 else None, float(x[-1]), f[-1:], bool(win[-1]))
+        self._held = (float(x[-2]) if x.size > 1 else before, float(x[-1]), f[-1:], bool(win[-1]))
 
     def _count(self, step, forces, win):
         if not win.any():
