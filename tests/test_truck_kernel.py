@@ -93,15 +93,16 @@ def test_sparse_bundle_products_equal_dense_products():
         A[rng.random(shape) < 0.6] = 0.0
         mats.append(A)
     mats[2][1] = 0.0  # an empty row
+    mats[1][:, 3] = 0.0  # an empty column
     data, idx, ptr, first = kernel.sparse_bundle(mats)
-    assert list(first) == [0, 7, 12, 15]
+    assert list(first) == [0, 5, 12, 17]  # the bundle is by columns
     assert data.size == sum(np.count_nonzero(A) for A in mats)
     ipar = np.zeros(kernel.N_IPAR, dtype=np.intp)
-    ipar[kernel.I_ROW0:kernel.I_ROW0 + 4] = first
+    ipar[kernel.I_COL0:kernel.I_COL0 + 4] = first
     for m, A in enumerate(mats):
         x = rng.normal(size=A.shape[1])
         out = np.full(A.shape[0], np.nan)
         kernel._matvec(m, data, idx, ptr, ipar, x, out)
-        # summed in the same order as a plain loop over the row
+        # the same terms, added in the same order as a plain loop over the row: equal to the last bit
         expect = [sum(float(a) * float(b) for a, b in zip(row, x)) for row in A]
-        np.testing.assert_allclose(out, expect, rtol=1e-15, atol=1e-15)
+        np.testing.assert_array_equal(out, expect)

@@ -13,6 +13,8 @@ from roadlib.truck import TruckParameters
 from roadlib.truck.kinematics import Tree, energy_and_centre_of_mass
 from roadlib.truck.simulate import _get_model, _linearised
 
+from _toy_tree import toy_model  # noqa: E402  (tests/ is on the path)
+
 
 def _pinocchio(model, q, v):
     data = model.createData()
@@ -36,6 +38,19 @@ def test_energy_and_centre_of_mass_match_pinocchio(tyre, spread):
     v = ss["v"] + spread * 5.0 * rng.standard_normal((n, tm.nv))
     ke, com, vcom = energy_and_centre_of_mass(Tree(tm.model), q, v)
     ke_ref, com_ref, vcom_ref = _pinocchio(tm.model, q, v)
+    np.testing.assert_allclose(ke, ke_ref, rtol=1e-12)
+    np.testing.assert_allclose(com, com_ref, rtol=0, atol=1e-12 * np.abs(com_ref).max())
+    np.testing.assert_allclose(vcom, vcom_ref, rtol=0, atol=1e-12 * np.abs(vcom_ref).max())
+
+
+def test_a_tree_with_rotated_placements_matches_pinocchio():
+    """Placements with a rotation (the truck has none) and the spherical joint inside the tree."""
+    model = toy_model()
+    rng = np.random.default_rng(4)
+    q = rng.uniform(-1.0, 1.0, (50, model.nq))
+    v = rng.uniform(-2.0, 2.0, (50, model.nv))
+    ke, com, vcom = energy_and_centre_of_mass(Tree(model), q, v)
+    ke_ref, com_ref, vcom_ref = _pinocchio(model, q, v)
     np.testing.assert_allclose(ke, ke_ref, rtol=1e-12)
     np.testing.assert_allclose(com, com_ref, rtol=0, atol=1e-12 * np.abs(com_ref).max())
     np.testing.assert_allclose(vcom, vcom_ref, rtol=0, atol=1e-12 * np.abs(vcom_ref).max())

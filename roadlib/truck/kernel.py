@@ -1,21 +1,24 @@
-"""The truck's time step outside Pinocchio, compiled with Numba.
+"""The truck's time loop, compiled with Numba.
 
-:func:`roadlib.truck.simulate` spends each 1 ms step in two places: Pinocchio's
-articulated-body algorithm (``pin.aba``, about 11 us for the 45-DoF tree) and
-everything around it: the tyre, drag, spring, damper and end-stop forces, the
-tread and ring updates, the leapfrog, the controllers. Written with numpy on
-22-element arrays that second part costs about 100 us a step in call
-overhead alone. :func:`advance` does all of it in one compiled call, with the
-same arithmetic, in the same order, as the numpy reference
-(``_Forces.evaluate`` and ``ring_forces``, kept for the steady state, the
-tyre rig and the tests that hold this kernel to them).
+:func:`roadlib.truck.simulate` spends each 1 ms step in two places: the
+articulated-body algorithm of the 45-DoF tree and everything around it: the
+tyre, drag, spring, damper and end-stop forces, the tread and ring updates,
+the leapfrog, the controllers. Written with numpy on 22-element arrays that
+second part costs about 100 us a step in call overhead alone. :func:`advance`
+does all of it with the same arithmetic, in the same order, as the numpy
+reference (``_Forces.evaluate`` and ``ring_forces``, kept for the steady
+state, the tyre rig and the tests that hold this kernel to them).
 
-The step is split around ``pin.aba``::
+:func:`run_steps` runs the steps between two of the run's checks (every 25
+steps) in one call, with the ABA compiled too
+(:mod:`roadlib.truck.articulated`, held to ``pin.aba``)::
 
-    status = forces(...)                  # forces of step 0
-    for k in range(n):
-        a = pin.aba(model, data, q, ve, Q)
-        status = advance(k, a, ...)       # record k, step to k + 1, forces of k + 1
+    status = forces(...)                          # forces of step 0
+    while k < n:
+        k, status = run_steps(k, stop, ...)       # per step: a = ABA(q, ve, Q); advance(k, a, ...)
+        ...                                       # checks of step k (Python)
+
+The numpy engine keeps calling ``pin.aba`` from Python, one step at a time.
 
 Arrays are updated in place. Scalars travel in ``par`` (float) and ``ipar``
 (int), indexed by the constants below; per-tyre work rows in ``tw`` (see
@@ -26,6 +29,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from .articulated import aba
+
 # par: float scalars
 DT, HDT, K_T, C_T, R_OFF, KX, KY, MU, CR, R, DRAG, CAB_SHARE, F_PAR, RATE_X, RATE_Y, V, KI, KP, P_MAX, \
     WB, L_LOOK, MAX_STEER, X0, INV_DX, KSX, CSX, KSZ, CSZ, KST, CST, KRES, CRES, KXS, M_RING, J_RING, \
@@ -33,11 +38,11 @@ DT, HDT, K_T, C_T, R_OFF, KX, KY, MU, CR, R, DRAG, CAB_SHARE, F_PAR, RATE_X, RAT
 N_PAR = 39
 # ipar: integers
 I_N, I_DRAG, I_HUB0, I_IY, I_IYAW, I_RING, I_DRIVE, I_NTAB, I_NHUBS, I_KEEP_RING = range(10)
-I_ROW0 = 10  # ipar[I_ROW0 + m]: first bundle row of matrix m, m = 0 ... N_MAT (one past the last)
-N_IPAR = I_ROW0 + 8
-# sparse: matrices in the CSR bundle (rows of matrix m are sp_ptr[SP_ROWS[m]:...])
-M_G, M_GT, M_GPOS, M_K, M_C, M_BSTOP, M_GWHEEL = range(7)
-N_MAT = 7
+I_COL0 = 10  # ipar[I_COL0 + m]: first bundle column of matrix m, m = 0 ... N_MAT (one past the last)
+N_IPAR = I_COL0 + 9
+# sparse: matrices in the column bundle (columns of matrix m are sp_ptr[ipar[I_COL0 + m]:...])
+M_G, M_GT, M_GPOS, M_K, M_C, M_BSTOP, M_GWHEEL, M_BSTOP_T = range(8)
+N_MAT = 8
 # tw: per-tyre work rows
 TW_FZ, TW_DELTA, TW_SLOPE, TW_PSI, TW_SLIP, TW_AX, TW_AZ, TW_AOM, TW_VX, TW_VZ, TW_OM, TW_RES, TW_MRR = range(13)
 N_TW = 13
@@ -47,17 +52,19 @@ N_CTL = 5
 
 
 def sparse_bundle(matrices):
-    """Pack dense matrices into one CSR bundle ``(data, indices, indptr)`` and their first rows.
+    """Pack dense matrices into one column-compressed bundle ``(data, indices, indptr)`` and their first columns.
 
-    The nonzeros of each row keep their column order, so a product over the
-    bundle adds the same terms in the same order as the dense loop (the
-    zeros it skips add exact zeros).
+    The nonzeros of each column keep their row order. :func:`_matvec` adds a
+    column at a time into the product, so every row receives the same terms
+    in the same (column) order as the dense row-by-row loop (the zeros it
+    skips add exact zeros), while the rows' sums are independent of each
+    other instead of one chain of additions a row (3x faster).
     """
     data, indices, indptr, first = [], [], [0], [0]
     for A in matrices:
-        for row in np.asarray(A, float):
-            nz = np.flatnonzero(row)
-            data.append(row[nz])
+        for col in np.asarray(A, float).T:
+            nz = np.flatnonzero(col)
+            data.append(col[nz])
             indices.append(nz)
             indptr.append(indptr[-1] + nz.size)
         first.append(len(indptr) - 1)
@@ -67,13 +74,14 @@ def sparse_bundle(matrices):
 
 @njit(cache=True)
 def _matvec(m, sp_data, sp_idx, sp_ptr, ipar, x, out):
-    """out = A_m x for matrix m of the sparse bundle."""
-    r0 = ipar[I_ROW0 + m]
-    for i in range(ipar[I_ROW0 + m + 1] - r0):
-        s = 0.0
-        for p in range(sp_ptr[r0 + i], sp_ptr[r0 + i + 1]):
-            s += sp_data[p] * x[sp_idx[p]]
-        out[i] = s
+    """out = A_m x for matrix m of the sparse bundle (``out`` has exactly A_m's rows)."""
+    c0 = ipar[I_COL0 + m]
+    for r in range(out.shape[0]):
+        out[r] = 0.0
+    for c in range(ipar[I_COL0 + m + 1] - c0):
+        xc = x[c]
+        for p in range(sp_ptr[c0 + c], sp_ptr[c0 + c + 1]):
+            out[sp_idx[p]] += sp_data[p] * xc
 
 
 @njit(cache=True)
@@ -220,7 +228,7 @@ def forces(q, ve, Q, ux, uy, ring, ctl, F, gv, tw, par, ipar, drive_hubs, track_
                 else:
                     elastic = par[SEAT_STOP_K] * excess
                 force = max(elastic + stop_c[r] * sg * rate[r], 0.0)
-                row = ipar[I_ROW0 + M_BSTOP] + r
+                row = ipar[I_COL0 + M_BSTOP_T] + r  # (row r of B_stop: column r of its transpose)
                 for p in range(sp_ptr[row], sp_ptr[row + 1]):
                     Q[sp_idx[p]] -= sp_data[p] * (sg * force)
     return 0
@@ -275,7 +283,7 @@ def advance(k, every, a, q, v, ve, a_prev, Q, ux, uy, ring, ctl, air_t, F, gv, t
             q_h, v_h, a_h, ap_h, fz_h, ux_h, uy_h, ctrl_h, clip_h, ring_h, ring_terms_h,
             par, ipar, drive_hubs, track_offset, front, sp_data, sp_idx, sp_ptr, A_axle,
             p0, q_op, b_eff, d_stop, gap, stop_d, stop_f, stop_c, road3, last):
-    """Record step ``k`` (accelerations ``a`` from ``pin.aba``), advance to k + 1.
+    """Record step ``k`` (accelerations ``a`` of the tree at step k), advance to k + 1.
 
     Unless ``last``, ends with the forces of step k + 1 (:func:`forces`, whose
     status it returns). ``ctl[CTL_DMAX]`` keeps step k's largest tyre
@@ -376,3 +384,28 @@ def advance(k, every, a, q, v, ve, a_prev, Q, ux, uy, ring, ctl, air_t, F, gv, t
         ve[j] = v[j] + hdt * a_prev[j]
     return forces(q, ve, Q, ux, uy, ring, ctl, F, gv, tw, par, ipar, drive_hubs, track_offset, front,
                   sp_data, sp_idx, sp_ptr, p0, q_op, b_eff, d_stop, gap, stop_d, stop_f, stop_c, road3)
+
+
+@njit(cache=True)
+def run_steps(k, stop, k0, n_max, joints, placement, inertias, gravity, frames, vectors, IA, small, work,
+              every, a, q, v, ve, a_prev, Q, ux, uy, ring, ctl, air_t, F, gv, tw,
+              q_h, v_h, a_h, ap_h, fz_h, ux_h, uy_h, ctrl_h, clip_h, ring_h, ring_terms_h,
+              par, ipar, drive_hubs, track_offset, front, sp_data, sp_idx, sp_ptr, A_axle,
+              p0, q_op, b_eff, d_stop, gap, stop_d, stop_f, stop_c, road3):
+    """Steps ``k`` ... ``stop`` of the run (the rows of the block that starts at step ``k0``), compiled whole.
+
+    Each step is the articulated-body algorithm (:func:`roadlib.truck.articulated.aba`,
+    in place of ``pin.aba``; the tree's arrays from ``Dynamics.arrays()``) and
+    :func:`advance`. Returns the last step taken and :func:`advance`'s status:
+    it stops early at a step whose next forces read outside the road table.
+    """
+    status = 0
+    while True:
+        aba(q, ve, Q, a, joints, placement, inertias, gravity, frames, vectors, IA, small, work)
+        status = advance(k - k0, every, a, q, v, ve, a_prev, Q, ux, uy, ring, ctl, air_t, F, gv, tw,
+                         q_h, v_h, a_h, ap_h, fz_h, ux_h, uy_h, ctrl_h, clip_h, ring_h, ring_terms_h,
+                         par, ipar, drive_hubs, track_offset, front, sp_data, sp_idx, sp_ptr, A_axle,
+                         p0, q_op, b_eff, d_stop, gap, stop_d, stop_f, stop_c, road3, k == n_max - 1)
+        if status or k >= stop:
+            return k, status
+        k += 1

@@ -162,6 +162,13 @@ def _samples(kind, axis, parent, iq, rot, pos, mass, lever, inertia, q, v, kinet
     total = 0.0
     for i in range(nj):
         total += mass[i]
+    plain = np.zeros(nj, np.bool_)  # joints placed without a rotation (R0 is then the parent's axes)
+    for i in range(nj):
+        plain[i] = True
+        for r in range(3):
+            for k in range(3):
+                if rot[i, r, k] != (1.0 if r == k else 0.0):
+                    plain[i] = False
     for s in range(q.shape[0]):
         ke = 0.0
         cx = cy = cz = 0.0
@@ -170,15 +177,27 @@ def _samples(kind, axis, parent, iq, rot, pos, mass, lever, inertia, q, v, kinet
             p = parent[i]
             j = iq[i]
             # the joint frame before its motion: R0 = oR[p] rot[i], o0 = oo[p] + oR[p] pos[i]
-            for r in range(3):
-                for k in range(3):
-                    R0[r, k] = oR[p, r, 0] * rot[i, 0, k] + oR[p, r, 1] * rot[i, 1, k] + oR[p, r, 2] * rot[i, 2, k]
+            if plain[i]:
+                for r in range(3):
+                    for k in range(3):
+                        R0[r, k] = oR[p, r, k]
+            else:
+                for r in range(3):
+                    for k in range(3):
+                        R0[r, k] = (oR[p, r, 0] * rot[i, 0, k] + oR[p, r, 1] * rot[i, 1, k]
+                                    + oR[p, r, 2] * rot[i, 2, k])
             for r in range(3):
                 o0[r] = oo[p, r] + oR[p, r, 0] * pos[i, 0] + oR[p, r, 1] * pos[i, 1] + oR[p, r, 2] * pos[i, 2]
             wl[0] = wl[1] = wl[2] = 0.0
-            if kind[i] == REVOLUTE:
-                _axis_rotation(axis[i], q[s, j], Rj)
-                wl[axis[i]] = v[s, j]
+            ax = axis[i]
+            if kind[i] == REVOLUTE:  # oR = R0 Rj: the rotation about axis ax turns the other two columns
+                b, e = (ax + 1) % 3, (ax + 2) % 3
+                cq, sq = np.cos(q[s, j]), np.sin(q[s, j])
+                for r in range(3):
+                    oR[i, r, ax] = R0[r, ax]
+                    oR[i, r, b] = cq * R0[r, b] + sq * R0[r, e]
+                    oR[i, r, e] = cq * R0[r, e] - sq * R0[r, b]
+                wl[ax] = v[s, j]
             elif kind[i] == SPHERICAL_ZYX:
                 _zyx_rotation(q[s, j], q[s, j + 1], q[s, j + 2], Rj, tmp, Ry, Rx)
                 s1, c1 = np.sin(q[s, j + 1]), np.cos(q[s, j + 1])
@@ -187,18 +206,18 @@ def _samples(kind, axis, parent, iq, rot, pos, mass, lever, inertia, q, v, kinet
                 wl[0] = -s1 * d0 + d2
                 wl[1] = c1 * s2 * d0 + c2 * d1
                 wl[2] = c1 * c2 * d0 - s2 * d1
+                for r in range(3):
+                    for k in range(3):
+                        oR[i, r, k] = R0[r, 0] * Rj[0, k] + R0[r, 1] * Rj[1, k] + R0[r, 2] * Rj[2, k]
             else:  # prismatic: no rotation
                 for r in range(3):
                     for k in range(3):
-                        Rj[r, k] = 1.0 if r == k else 0.0
-            for r in range(3):
-                for k in range(3):
-                    oR[i, r, k] = R0[r, 0] * Rj[0, k] + R0[r, 1] * Rj[1, k] + R0[r, 2] * Rj[2, k]
+                        oR[i, r, k] = R0[r, k]
             for r in range(3):
                 oo[i, r] = o0[r]
             if kind[i] == PRISMATIC:
                 for r in range(3):
-                    oo[i, r] += R0[r, axis[i]] * q[s, j]
+                    oo[i, r] += R0[r, ax] * q[s, j]
             # velocities: w = w_p + oR wl; u = u_p + w_p x (o - o_p) (+ axis qdot, prismatic)
             for r in range(3):
                 d[r] = oo[i, r] - oo[p, r]
@@ -215,18 +234,17 @@ def _samples(kind, axis, parent, iq, rot, pos, mass, lever, inertia, q, v, kinet
                 continue
             for r in range(3):
                 c[r] = oR[i, r, 0] * lever[i, 0] + oR[i, r, 1] * lever[i, 1] + oR[i, r, 2] * lever[i, 2]
-            w = ow[i]
-            ux = ou[i, 0] + w[1] * c[2] - w[2] * c[1]
-            uy = ou[i, 1] + w[2] * c[0] - w[0] * c[2]
-            uz = ou[i, 2] + w[0] * c[1] - w[1] * c[0]
+            w0, w1, w2 = ow[i, 0], ow[i, 1], ow[i, 2]  # (scalars: a view per joint costs more than the sums)
+            ux = ou[i, 0] + w1 * c[2] - w2 * c[1]
+            uy = ou[i, 1] + w2 * c[0] - w0 * c[2]
+            uz = ou[i, 2] + w0 * c[1] - w1 * c[0]
             # body-axis angular velocity for the rotational energy
-            b0 = oR[i, 0, 0] * w[0] + oR[i, 1, 0] * w[1] + oR[i, 2, 0] * w[2]
-            b1 = oR[i, 0, 1] * w[0] + oR[i, 1, 1] * w[1] + oR[i, 2, 1] * w[2]
-            b2 = oR[i, 0, 2] * w[0] + oR[i, 1, 2] * w[1] + oR[i, 2, 2] * w[2]
-            I = inertia[i]
-            rotational = (b0 * (I[0, 0] * b0 + I[0, 1] * b1 + I[0, 2] * b2)
-                          + b1 * (I[1, 0] * b0 + I[1, 1] * b1 + I[1, 2] * b2)
-                          + b2 * (I[2, 0] * b0 + I[2, 1] * b1 + I[2, 2] * b2))
+            b0 = oR[i, 0, 0] * w0 + oR[i, 1, 0] * w1 + oR[i, 2, 0] * w2
+            b1 = oR[i, 0, 1] * w0 + oR[i, 1, 1] * w1 + oR[i, 2, 1] * w2
+            b2 = oR[i, 0, 2] * w0 + oR[i, 1, 2] * w1 + oR[i, 2, 2] * w2
+            rotational = (b0 * (inertia[i, 0, 0] * b0 + inertia[i, 0, 1] * b1 + inertia[i, 0, 2] * b2)
+                          + b1 * (inertia[i, 1, 0] * b0 + inertia[i, 1, 1] * b1 + inertia[i, 1, 2] * b2)
+                          + b2 * (inertia[i, 2, 0] * b0 + inertia[i, 2, 1] * b1 + inertia[i, 2, 2] * b2))
             ke += 0.5 * (m * (ux * ux + uy * uy + uz * uz) + rotational)
             cx += m * (oo[i, 0] + c[0])
             cy += m * (oo[i, 1] + c[1])

@@ -166,9 +166,11 @@ import pinocchio as pin
 
 from .._checks import positive_number
 from . import kernel
+from ._sparse import Sparse
+from .articulated import Dynamics
 from .kinematics import Tree, energy_and_centre_of_mass
 from .model import DRIVE_AXLES, TYRE_NAMES, TruckModel, build_model, contact_jacobians
-from .parameters import DEFAULT_TYRE, TYRES, TruckParameters
+from .parameters import DEFAULT_TYRE, TYRES, TruckParameters, default_parameters
 from .ring import RingTyre, ring_forces
 from .tyre import RoadTable, normal_force, smooth_lookup
 
@@ -413,6 +415,16 @@ class _Forces:
                                                        * np.diff(self.stop_d))])
         self.seat_stop_k = p["seat.end_stop_stiffness"]
         self.stop_c = np.array([0.0] * 12 + [p["seat.end_stop_damping"]] * 2)
+
+    def sparse(self, name):
+        """A constant matrix of this force model or its truck (``B_stop``, ``damping_suspension`` ...) as
+        :class:`roadlib.truck._sparse.Sparse`, made once (copies of the model share it)."""
+        A = getattr(self, name) if name in self.__dict__ else getattr(self.tm, name)
+        cache = self.__dict__.setdefault("_sparse", {})
+        key = (name, id(A))  # (a replaced matrix gets a new entry)
+        if key not in cache:
+            cache[key] = Sparse(A)
+        return cache[key]
 
     def stop_forces(self, d, d_rate):
         """End-stop force along each row's penetration (N, >= 0) and its elastic part.
@@ -771,10 +783,11 @@ def simulate(profile, speed_kmh: float = 100.0, params: TruckParameters | None =
         the single contact point on the 0.25 m moving average
         (:mod:`roadlib.truck.tyre`). Default :data:`DEFAULT_TYRE`.
     engine : {"compiled", "numpy"}
-        The time step outside Pinocchio as one compiled call per step
-        (:mod:`roadlib.truck.kernel`), or the numpy reference it is tested
-        against (the same arithmetic; 3.8x slower with the ring tyre, 2.4x with
-        the point tyre, ``benchmarks/bench_truck.py``).
+        The time loop compiled between the run's checks, the tree's
+        dynamics included (:mod:`roadlib.truck.kernel`,
+        :mod:`roadlib.truck.articulated`), or the numpy reference it is tested
+        against (the same arithmetic outside the dynamics, Pinocchio's
+        ``pin.aba`` a step; several times slower, ``benchmarks/bench_truck.py``).
     on_block : callable, optional
         Stream the run instead of keeping it: every ``block_s`` of simulated
         time, ``on_block(block)`` receives a :class:`TruckResult` of that
@@ -816,7 +829,7 @@ def simulate(profile, speed_kmh: float = 100.0, params: TruckParameters | None =
     22
     """
     profile.require_length(1.0, "a truck run")
-    p = TruckParameters() if params is None else params
+    p = default_parameters() if params is None else params
     tyre = DEFAULT_TYRE if tyre is None else tyre
     if tyre not in TYRES:
         raise ValueError(f"tyre must be one of {TYRES}, not {tyre!r}")
@@ -949,6 +962,9 @@ def simulate(profile, speed_kmh: float = 100.0, params: TruckParameters | None =
     status = 0
     if compiled:
         kin = _KernelInputs(f, road, p, dt, V, drive, n_hubs, hub0, iy, iyaw, A_axle, keep_states)
+        dyn = _dynamics(tm)
+        dyn_arrays = dyn.arrays(dyn.new_scratch())
+        a_c = np.zeros(nv)
         ve = v.copy()
         a_prev_c = np.zeros(nv)
         Qc = np.zeros(nv)
@@ -971,7 +987,8 @@ def simulate(profile, speed_kmh: float = 100.0, params: TruckParameters | None =
     try:
         if status:
             raise IndexError("tyre position outside the road table")
-        for k in range(n_max):
+        k = 0
+        while k < n_max:
             if k - k0 == block_rows * every:  # streaming: hand the full block on, start the next
                 samples = (k - k0) // every
                 _stream_block(on_block, crossings, tm, f, road, ss, profile, speed_kmh, dt, every, k0, samples,
@@ -985,10 +1002,11 @@ def simulate(profile, speed_kmh: float = 100.0, params: TruckParameters | None =
                 have_hist = hist
                 k0 = k  # (the loop and the kernel write through views of the same buffers)
             kl = k - k0
-            if compiled:
-                a = aba(model, data, q, ve, Qc)
-                status = kernel.advance(kl, every, a, q, v, *args_state, *kin.advance_args, k == n_max - 1)
-                kr = kl // every
+            if compiled:  # up to the next check (every 25 steps), the block's end or the run's, in one call
+                stop = min(k + (-k) % 25, k0 + block_rows * every - 1, n_max - 1)
+                k, status = kernel.run_steps(k, stop, k0, n_max, *dyn_arrays, every, a_c, q, v, *args_state,
+                                             *kin.advance_args)
+                kr = (k - k0) // every
                 vf = v[0]
                 delta_max = ctl[kernel.CTL_DMAX]
             else:
@@ -1094,6 +1112,7 @@ def simulate(profile, speed_kmh: float = 100.0, params: TruckParameters | None =
                         break
             if status:  # the kernel's forces of the next step read outside the road table
                 raise IndexError("tyre position outside the road table")
+            k += 1
         else:
             end_step = n_rec - k0 // every
     except (_Fail, IndexError) as exc:
@@ -1163,8 +1182,9 @@ class _KernelInputs:
         ipar[kernel.I_KEEP_RING] = int(keep_ring)
         c = np.ascontiguousarray
         G_wheel = np.vstack([f.G[:n], f.G[3 * n:4 * n], f.G[4 * n:5 * n]])
-        sp_data, sp_idx, sp_ptr, first = kernel.sparse_bundle([f.G, f.Gt, f.Gpos, f.K_eff, f.C, f.B_stop, G_wheel])
-        ipar[kernel.I_ROW0:] = first
+        sp_data, sp_idx, sp_ptr, first = kernel.sparse_bundle([f.G, f.Gt, f.Gpos, f.K_eff, f.C, f.B_stop, G_wheel,
+                                                               f.B_stop.T])
+        ipar[kernel.I_COL0:] = first
         head = (par, ipar, c(f.drive_hubs, dtype=np.intp), c(f.track_offset, dtype=np.intp), c(f.front, dtype=float),
                 sp_data, sp_idx, sp_ptr)
         tail = (c(f.p0), c(f.q_op), c(f.b_eff), c(f.d_stop), c(f.gap, dtype=float), c(f.stop_d), c(f.stop_f),
@@ -1277,8 +1297,8 @@ def _point_jacobians(tm, q_op, names):
     return out
 
 
-def _accelerometer(jacobians, dq, a, gravity_world):
-    """Dynamic part of an accelerometer's reading in body axes, m/s^2 (rows: samples).
+def _accelerometers(jacobians, dq, a, gravity_world):
+    """Dynamic part of accelerometers' readings in body axes, m/s^2 (rows: samples; 3 columns a point).
 
     The reading is the specific force ``R^T (a_world - g)``. With the body
     axes rotated from their steady-state orientation ``R0`` by the small
@@ -1286,10 +1306,15 @@ def _accelerometer(jacobians, dq, a, gravity_world):
     to first order, so the reading less its steady value ``-R0^T g`` is
     ``Jl a + dtheta x (R0^T g)``: the linearised acceleration plus the tilt of
     gravity (``-g pitch`` on x, ``+g roll`` on y for a level body).
+    ``jacobians``: one entry of :func:`_point_jacobians` a point (their
+    products are taken together, one matrix product for all points).
     """
-    Jl, Ja, _, R0 = jacobians
-    g_body = R0.T @ gravity_world
-    return a @ Jl.T + np.cross(dq @ Ja.T, g_body)
+    lin = a @ np.vstack([j[0] for j in jacobians]).T
+    tilt = dq @ np.vstack([j[1] for j in jacobians]).T
+    for k, (_, _, _, R0) in enumerate(jacobians):
+        cols = slice(3 * k, 3 * k + 3)
+        lin[:, cols] += np.cross(tilt[:, cols], R0.T @ gravity_world)
+    return lin
 
 
 def _ring_terms(f, road, dt, pos, gv, gm, ux, ring_h):
@@ -1348,11 +1373,15 @@ def _powers(tm, f, dt, q, v, vm, gv, gm, fz, ux, uy, torque, clip, delta, slope,
     else:
         out["rolling"] = ring[:, 3]
     out["parasitic"] = f.f_par * (np.sign(gv[:, i + 2:]) * gm[:, i + 2:]).sum(axis=1)
-    out["suspension_damping"] = np.einsum("ij,ij->i", v @ tm.damping_suspension, vm)
-    d = q @ f.B_stop.T - f.d_stop
-    force, elastic, sign, _ = f.stop_forces(d, v @ f.B_stop.T)
-    stop_loss = ((force - elastic) * sign * (vm @ f.B_stop.T)).sum(axis=1)
-    out["mount_damping"] = np.einsum("ij,ij->i", v @ tm.damping_mounts, vm) + stop_loss
+    out["suspension_damping"] = f.sparse("damping_suspension").bilinear(v, vm)
+    stops = f.sparse("B_stop")
+    d = stops.times_transpose(q) - f.d_stop
+    engaged = (np.abs(d) > f.gap).any(axis=1)  # (rows with no stop engaged lose nothing)
+    stop_loss = np.zeros(len(q))
+    if engaged.any():
+        force, elastic, sign, _ = f.stop_forces(d[engaged], stops.times_transpose(v[engaged]))
+        stop_loss[engaged] = ((force - elastic) * sign * stops.times_transpose(vm[engaged])).sum(axis=1)
+    out["mount_damping"] = f.sparse("damping_mounts").bilinear(v, vm) + stop_loss
     vxabs = np.abs(gv[:, :n])
     if ring is None:
         rate = slope * gm[:, :n] - gm[:, 3 * n:4 * n]
@@ -1370,6 +1399,17 @@ def _tree(tm):
     if tree is None:
         tree = tm.__dict__["_kinematic_tree"] = Tree(tm.model)
     return tree
+
+
+def _dynamics(tm):
+    """The tree's compiled articulated-body algorithm (:mod:`roadlib.truck.articulated`), made once a model.
+
+    Each run takes its own scratch arrays (``Dynamics.new_scratch``).
+    """
+    dyn = tm.__dict__.get("_dynamics")
+    if dyn is None:
+        dyn = tm.__dict__["_dynamics"] = Dynamics(_tree(tm), tm.model.gravity.linear[2])
+    return dyn
 
 
 def _assemble_result(tm, f, road, ss, profile, speed_kmh, dt, N, q_h, v_h, a_h, ap_h, fz_h, ux_h, uy_h, ctrl_h,
@@ -1401,14 +1441,16 @@ def _assemble_result(tm, f, road, ss, profile, speed_kmh, dt, N, q_h, v_h, a_h, 
         i = TYRE_NAMES.index(tyre)
         sig[f"drive_torque_{tyre}"] = total_torque / len(DRIVE_TYRES)
         sig[f"drive_omega_{tyre}"] = v[:, tm.tyre_spin[i]]
-    for occ in OCCUPANTS:
-        ang = a @ jac[f"{occ}_seat"][1].T
+    ang = a @ np.vstack([jac[f"{occ}_seat"][1] for occ in OCCUPANTS]).T
+    points = [(occ, part) for occ in OCCUPANTS for part in ("seat", "back", "feet")]
+    lin = _accelerometers([jac[f"{occ}_{part}"] for occ, part in points], dq, a, f.gravity_world)
+    for o, occ in enumerate(OCCUPANTS):
         for k, c in enumerate("xyz"):
-            sig[f"{occ}_seat_r{c}"] = ang[:, k]
+            sig[f"{occ}_seat_r{c}"] = ang[:, 3 * o + k]
         for part in ("seat", "back", "feet"):
-            lin = _accelerometer(jac[f"{occ}_{part}"], dq, a, f.gravity_world)
+            m = points.index((occ, part))
             for k, c in enumerate("xyz"):
-                sig[f"{occ}_{part}_a{c}"] = lin[:, k]
+                sig[f"{occ}_{part}_a{c}"] = lin[:, 3 * m + k]
     sig["drive_torque_total"] = total_torque
     sig["steer_angle"] = ctrl_h[:N, 1]
     pos = f.p0[None, :] + dq @ f.Gpos.T
@@ -1448,9 +1490,13 @@ def _assemble_result(tm, f, road, ss, profile, speed_kmh, dt, N, q_h, v_h, a_h, 
     sig["com_z"] = com[:, 1]
     sig["com_vx"] = com_v
     dqd = q - tm.q_design
-    pe_s = 0.5 * np.einsum("ij,ij->i", dqd @ tm.stiffness, dqd) - dqd @ tm.preload
+    pe_s = 0.5 * f.sparse("stiffness").bilinear(dqd, dqd) - dqd @ tm.preload
     pe_s -= 0.5 * np.einsum("ij,ij->i", dq @ f.geometric, dq)
-    pe_stop = f.stop_energy(np.maximum(np.abs(q @ f.B_stop.T - f.d_stop) - f.gap, 0.0))
+    excess = np.maximum(np.abs(f.sparse("B_stop").times_transpose(q) - f.d_stop) - f.gap, 0.0)
+    engaged = excess.any(axis=1)
+    pe_stop = np.zeros(N)
+    if engaged.any():  # (no stop engaged: no energy)
+        pe_stop[engaged] = f.stop_energy(excess[engaged])
     if ring is None:
         pe_t = 0.5 * f.k * (np.maximum(delta, 0.0) ** 2).sum(axis=1)
     else:
