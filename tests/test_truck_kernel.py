@@ -106,3 +106,50 @@ def test_sparse_bundle_products_equal_dense_products():
         # the same terms, added in the same order as a plain loop over the row: equal to the last bit
         expect = [sum(float(a) * float(b) for a, b in zip(row, x)) for row in A]
         np.testing.assert_array_equal(out, expect)
+
+
+def test_sparse_products_equal_dense_products():
+    from roadlib.truck._sparse import Sparse
+
+    rng = np.random.default_rng(3)
+    A = rng.normal(size=(6, 9))
+    A[rng.random(A.shape) < 0.7] = 0.0
+    A[2] = 0.0  # an empty row
+    X, Y = rng.normal(size=(40, 9)), rng.normal(size=(40, 9))
+    S = Sparse(A)
+    assert S.values.size == np.count_nonzero(A)
+    np.testing.assert_allclose(S.times_transpose(X), X @ A.T, rtol=0, atol=1e-14)
+    B = rng.normal(size=(9, 9))
+    B[rng.random(B.shape) < 0.8] = 0.0
+    np.testing.assert_allclose(Sparse(B).bilinear(X, Y), np.einsum("ij,ij->i", X @ B, Y), rtol=0, atol=1e-13)
+    with pytest.raises(ValueError, match="a matrix is needed"):
+        Sparse(np.zeros(3))
+
+
+def test_end_stop_terms_on_the_engaged_rows_equal_those_on_every_row(params):
+    """The result books end-stop losses and energy on the samples with a stop engaged only: the same
+    numbers as the formulas on every sample (which give zero where no stop is engaged)."""
+    from roadlib.truck.simulate import _get_model, _linearised, _stop_terms
+
+    tm = _get_model(params, "point")
+    _, f = _linearised(tm, 100.0)
+    rng = np.random.default_rng(8)
+    n = 200
+    # row deflections from the design position: most inside the gaps, some past them, seats included
+    d = rng.uniform(-0.9, 0.9, (n, len(f.d_stop))) * f.gap
+    d[rng.random(d.shape) < 0.1] *= 1.5
+    q = np.linalg.lstsq(f.B_stop, (d + f.d_stop).T, rcond=None)[0].T
+    v = rng.normal(0, 0.2, q.shape)
+    vm = v + rng.normal(0, 0.01, q.shape)
+    dd = q @ f.B_stop.T - f.d_stop
+    excess = np.maximum(np.abs(dd) - f.gap, 0.0)
+    engaged = (excess > 0).any(axis=1)
+    assert 10 < engaged.sum() < n - 10 and (excess[:, 12:] > 0).any()  # seats' stops (damped) among them
+    force, elastic, sign, _ = f.stop_forces(dd, v @ f.B_stop.T)
+    loss_all = ((force - elastic) * sign * (vm @ f.B_stop.T)).sum(axis=1)
+    energy_all = f.stop_energy(excess)
+    loss, energy = _stop_terms(f, q, v, vm)
+    assert np.abs(loss_all).max() > 0 and energy_all.max() > 0
+    np.testing.assert_allclose(loss, loss_all, rtol=1e-12, atol=1e-12 * np.abs(loss_all).max())
+    np.testing.assert_allclose(energy, energy_all, rtol=1e-12, atol=0)
+    np.testing.assert_allclose(_stop_terms(f, q)[1], energy_all, rtol=1e-12, atol=0)

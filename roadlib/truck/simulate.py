@@ -1374,13 +1374,7 @@ def _powers(tm, f, dt, q, v, vm, gv, gm, fz, ux, uy, torque, clip, delta, slope,
         out["rolling"] = ring[:, 3]
     out["parasitic"] = f.f_par * (np.sign(gv[:, i + 2:]) * gm[:, i + 2:]).sum(axis=1)
     out["suspension_damping"] = f.sparse("damping_suspension").bilinear(v, vm)
-    stops = f.sparse("B_stop")
-    d = stops.times_transpose(q) - f.d_stop
-    engaged = (np.abs(d) > f.gap).any(axis=1)  # (rows with no stop engaged lose nothing)
-    stop_loss = np.zeros(len(q))
-    if engaged.any():
-        force, elastic, sign, _ = f.stop_forces(d[engaged], stops.times_transpose(v[engaged]))
-        stop_loss[engaged] = ((force - elastic) * sign * stops.times_transpose(vm[engaged])).sum(axis=1)
+    stop_loss, _ = _stop_terms(f, q, v, vm)
     out["mount_damping"] = f.sparse("damping_mounts").bilinear(v, vm) + stop_loss
     vxabs = np.abs(gv[:, :n])
     if ring is None:
@@ -1391,6 +1385,27 @@ def _powers(tm, f, dt, q, v, vm, gv, gm, fz, ux, uy, torque, clip, delta, slope,
         out["tyre_damping"] = ring[:, 2]
         out["slip"] = ring[:, 4] + (vxabs * (f.ky / f.sigy * uy ** 2)).sum(axis=1) + clip / dt
     return out
+
+
+def _stop_terms(f, q, v=None, vm=None):
+    """End stops per sample: the power of their damping at the mid-step velocity ``vm`` (W; None
+    without ``v`` and ``vm``) and their elastic energy (J).
+
+    Evaluated on the samples with a stop engaged only: elsewhere both are zero
+    (the bump-stop curve starts at (0, 0), ``TruckParameters`` checks it).
+    """
+    stops = f.sparse("B_stop")
+    d = stops.times_transpose(q) - f.d_stop
+    engaged = (np.abs(d) > f.gap).any(axis=1)
+    energy = np.zeros(len(q))
+    loss = None if v is None else np.zeros(len(q))
+    if engaged.any():
+        d = d[engaged]
+        force, elastic, sign, excess = f.stop_forces(d, stops.times_transpose(v[engaged]) if v is not None else 0 * d)
+        energy[engaged] = f.stop_energy(excess)
+        if v is not None:
+            loss[engaged] = ((force - elastic) * sign * stops.times_transpose(vm[engaged])).sum(axis=1)
+    return loss, energy
 
 
 def _tree(tm):
@@ -1492,11 +1507,7 @@ def _assemble_result(tm, f, road, ss, profile, speed_kmh, dt, N, q_h, v_h, a_h, 
     dqd = q - tm.q_design
     pe_s = 0.5 * f.sparse("stiffness").bilinear(dqd, dqd) - dqd @ tm.preload
     pe_s -= 0.5 * np.einsum("ij,ij->i", dq @ f.geometric, dq)
-    excess = np.maximum(np.abs(f.sparse("B_stop").times_transpose(q) - f.d_stop) - f.gap, 0.0)
-    engaged = excess.any(axis=1)
-    pe_stop = np.zeros(N)
-    if engaged.any():  # (no stop engaged: no energy)
-        pe_stop[engaged] = f.stop_energy(excess[engaged])
+    _, pe_stop = _stop_terms(f, q)
     if ring is None:
         pe_t = 0.5 * f.k * (np.maximum(delta, 0.0) ** 2).sum(axis=1)
     else:
