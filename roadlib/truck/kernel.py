@@ -44,8 +44,10 @@ N_IPAR = I_COL0 + 9
 M_G, M_GT, M_GPOS, M_K, M_C, M_BSTOP, M_GWHEEL, M_BSTOP_T = range(8)
 N_MAT = 8
 # tw: per-tyre work rows
-TW_FZ, TW_DELTA, TW_SLOPE, TW_PSI, TW_SLIP, TW_AX, TW_AZ, TW_AOM, TW_VX, TW_VZ, TW_OM, TW_RES, TW_MRR = range(13)
-N_TW = 13
+TW_FZ, TW_DELTA, TW_SLOPE, TW_PSI, TW_SLIP, TW_AX, TW_AZ, TW_AOM, TW_VX, TW_VZ, TW_OM, TW_RES, TW_MRR, TW_Z = range(14)
+N_TW = 14
+# tyre_h: per recorded step, the rows of tw the result reads (compression, road slope, contact z)
+TYRE_ROWS = (TW_DELTA, TW_SLOPE, TW_Z)
 # ctl: controller state and step summary
 CTL_INTEG, CTL_HUB, CTL_STEER, CTL_DMAX, CTL_DARG = range(5)
 N_CTL = 5
@@ -161,6 +163,7 @@ def forces(q, ve, Q, ux, uy, ring, ctl, F, gv, tw, par, ipar, drive_hubs, track_
             tw[TW_FZ, i] = fc
             tw[TW_SLOPE, i] = s
             tw[TW_DELTA, i] = h - pos[n + i] + par[R_OFF]
+            tw[TW_Z, i] = pos[n + i]
             F[i] = -fsx - fy_t * psi
             F[n + i] = 0.0
             F[2 * n + i] = fy_t + (fxs - s * fc) * psi
@@ -182,6 +185,7 @@ def forces(q, ve, Q, ux, uy, ring, ctl, F, gv, tw, par, ipar, drive_hubs, track_
                 fz = max(par[K_T] * delta + par[C_T] * (s * gv[i] - gv[3 * n + i]), 0.0)
             tw[TW_FZ, i] = fz
             tw[TW_DELTA, i] = delta
+            tw[TW_Z, i] = pos[n + i]
             tw[TW_SLOPE, i] = s
             fxs = par[KX] * ux[i]
             fx_t = -s * fz
@@ -280,7 +284,7 @@ def ring_terms(a, v, ux, ring, gv, tw, par, ipar, sp_data, sp_idx, sp_ptr, out):
 
 @njit(cache=True)
 def advance(k, every, a, q, v, ve, a_prev, Q, ux, uy, ring, ctl, air_t, F, gv, tw,
-            q_h, v_h, a_h, ap_h, fz_h, ux_h, uy_h, ctrl_h, clip_h, ring_h, ring_terms_h,
+            q_h, v_h, a_h, ap_h, fz_h, ux_h, uy_h, ctrl_h, clip_h, ring_h, ring_terms_h, gv_h, tyre_h,
             par, ipar, drive_hubs, track_offset, front, sp_data, sp_idx, sp_ptr, A_axle,
             p0, q_op, b_eff, d_stop, gap, stop_d, stop_f, stop_c, road3, last):
     """Record step ``k`` (accelerations ``a`` of the tree at step k), advance to k + 1.
@@ -288,7 +292,8 @@ def advance(k, every, a, q, v, ve, a_prev, Q, ux, uy, ring, ctl, air_t, F, gv, t
     Unless ``last``, ends with the forces of step k + 1 (:func:`forces`, whose
     status it returns). ``ctl[CTL_DMAX]`` keeps step k's largest tyre
     compression (and its tyre, ``CTL_DARG``) for the
-    caller's checks. With the ring tyre, ``ring_terms_h`` gets the ring's
+    caller's checks. ``gv_h`` gets each recorded step's force-row velocities
+    ``G ve``, ``tyre_h`` its ``tw`` rows :data:`TYRE_ROWS`. With the ring tyre, ``ring_terms_h`` gets the ring's
     energy terms of each recorded step (:func:`ring_terms`); ``ring_h`` its
     states, if ``ipar[I_KEEP_RING]``.
     """
@@ -309,6 +314,11 @@ def advance(k, every, a, q, v, ve, a_prev, Q, ux, uy, ring, ctl, air_t, F, gv, t
             uy_h[kr, i] = uy[i]
         ctrl_h[kr, 0] = ctl[CTL_HUB] * ipar[I_NHUBS]
         ctrl_h[kr, 1] = ctl[CTL_STEER]
+        for r in range(gv.shape[0]):  # the force rows' velocities and the tyres' rows, for the result
+            gv_h[kr, r] = gv[r]
+        for r in range(3):
+            for i in range(n):
+                tyre_h[kr, r, i] = tw[TYRE_ROWS[r], i]
         if ring_on:
             if ipar[I_KEEP_RING] == 1:
                 for r in range(9):
@@ -389,7 +399,7 @@ def advance(k, every, a, q, v, ve, a_prev, Q, ux, uy, ring, ctl, air_t, F, gv, t
 @njit(cache=True)
 def run_steps(k, stop, k0, n_max, joints, placement, inertias, gravity, frames, vectors, IA, small, work,
               every, a, q, v, ve, a_prev, Q, ux, uy, ring, ctl, air_t, F, gv, tw,
-              q_h, v_h, a_h, ap_h, fz_h, ux_h, uy_h, ctrl_h, clip_h, ring_h, ring_terms_h,
+              q_h, v_h, a_h, ap_h, fz_h, ux_h, uy_h, ctrl_h, clip_h, ring_h, ring_terms_h, gv_h, tyre_h,
               par, ipar, drive_hubs, track_offset, front, sp_data, sp_idx, sp_ptr, A_axle,
               p0, q_op, b_eff, d_stop, gap, stop_d, stop_f, stop_c, road3):
     """Steps ``k`` ... ``stop`` of the run (the rows of the block that starts at step ``k0``), compiled whole.
@@ -403,7 +413,7 @@ def run_steps(k, stop, k0, n_max, joints, placement, inertias, gravity, frames, 
     while True:
         aba(q, ve, Q, a, joints, placement, inertias, gravity, frames, vectors, IA, small, work)
         status = advance(k - k0, every, a, q, v, ve, a_prev, Q, ux, uy, ring, ctl, air_t, F, gv, tw,
-                         q_h, v_h, a_h, ap_h, fz_h, ux_h, uy_h, ctrl_h, clip_h, ring_h, ring_terms_h,
+                         q_h, v_h, a_h, ap_h, fz_h, ux_h, uy_h, ctrl_h, clip_h, ring_h, ring_terms_h, gv_h, tyre_h,
                          par, ipar, drive_hubs, track_offset, front, sp_data, sp_idx, sp_ptr, A_axle,
                          p0, q_op, b_eff, d_stop, gap, stop_d, stop_f, stop_c, road3, k == n_max - 1)
         if status or k >= stop:

@@ -960,6 +960,7 @@ def simulate(profile, speed_kmh: float = 100.0, params: TruckParameters | None =
     k = 0
     compiled = engine == "compiled"
     status = 0
+    kernel_rows = None
     if compiled:
         kin = _KernelInputs(f, road, p, dt, V, drive, n_hubs, hub0, iy, iyaw, A_axle, keep_states)
         dyn = _dynamics(tm)
@@ -981,8 +982,13 @@ def simulate(profile, speed_kmh: float = 100.0, params: TruckParameters | None =
             ring_h = np.empty((1, 9, n))
         F_c = np.zeros_like(f._F)
         gv_c = np.zeros_like(f._F)
+        # what the result reads of each recorded step, as the kernel had it (the block's rows only:
+        # the end-of-run check looks back on velocities alone)
+        gv_h = np.empty((rows - hist, len(gv_c)))
+        tyre_h = np.empty((rows - hist, len(kernel.TYRE_ROWS), n))
         args_state = (ve, a_prev_c, Qc, ux, uy, ring_c, ctl, air_t, F_c, gv_c, tw,
-                      q_h, v_h, a_h, ap_h, fz_h, ux_h, uy_h, ctrl_h, clip_h, ring_h, ring_terms_h)
+                      q_h, v_h, a_h, ap_h, fz_h, ux_h, uy_h, ctrl_h, clip_h, ring_h, ring_terms_h, gv_h, tyre_h)
+        kernel_rows = (gv_h, tyre_h)
         status = kernel.forces(q, ve, Qc, ux, uy, ring_c, ctl, F_c, gv_c, tw, *kin.forces_args)
     try:
         if status:
@@ -993,7 +999,7 @@ def simulate(profile, speed_kmh: float = 100.0, params: TruckParameters | None =
                 samples = (k - k0) // every
                 _stream_block(on_block, crossings, tm, f, road, ss, profile, speed_kmh, dt, every, k0, samples,
                               (q_h, v_h, a_h, ap_h, fz_h, ux_h, uy_h, ctrl_h, clip_h),
-                              (ring_terms_h if compiled else ring_h) if ring_on else None, ix, name)
+                              (ring_terms_h if compiled else ring_h) if ring_on else None, ix, name, kernel_rows)
                 for buf in (q_h_b, v_h_b, a_h_b, ap_h_b, fz_h_b, ux_h_b, uy_h_b, ctrl_h_b, clip_h_b, ring_h_b):
                     buf[:hist] = buf[samples:samples + hist]
                 clip_h_b[hist:] = 0.0
@@ -1129,13 +1135,13 @@ def simulate(profile, speed_kmh: float = 100.0, params: TruckParameters | None =
         ring_in = ring_terms_h[:end_step] if compiled else ring_h[:end_step]
     if stream:
         last = _stream_block(on_block, crossings, tm, f, road, ss, profile, speed_kmh, dt, every, k0, end_step,
-                             (q_h, v_h, a_h, ap_h, fz_h, ux_h, uy_h, ctrl_h, clip_h), ring_in, ix, name)
+                             (q_h, v_h, a_h, ap_h, fz_h, ux_h, uy_h, ctrl_h, clip_h), ring_in, ix, name, kernel_rows)
         info = dict(last.info, steps=k0 + end_step * every, rear_axle_x=np.empty(0))
         return dataclasses.replace(last, time=last.time[:0], signals=last.signals.iloc[:0],
                                    tyre_normal_forces=last.tyre_normal_forces.iloc[:0], wall_time=wall, info=info)
     _check_suspension_travel(f, q_h[:end_step], dt * every, ix, name)
     result = _assemble_result(tm, f, road, ss, profile, speed_kmh, dt, end_step, q_h, v_h, a_h, ap_h, fz_h, ux_h, uy_h,
-                              ctrl_h, clip_h, wall, name, every, ring_in, crossings=crossings)
+                              ctrl_h, clip_h, wall, name, every, ring_in, crossings=crossings, kernel_rows=kernel_rows)
     if keep_states:
         result.info["states"] = dict(q=q_h[:end_step], v=v_h[:end_step], a=a_h[:end_step], q_op=f.q_op.copy(),
                                      ux=ux_h[:end_step], uy=uy_h[:end_step], model=tm, forces=f, road=road)
@@ -1248,12 +1254,13 @@ class _Crossings:
 
 
 def _stream_block(on_block, crossings, tm, f, road, ss, profile, speed_kmh, dt, every, k0, samples, recorded,
-                  ring, ix, name):
+                  ring, ix, name, kernel_rows=None):
     """Assemble rows ``[0, samples)`` of the buffers (the steps from ``k0``) and hand them on."""
     q_h, v_h, a_h, ap_h, fz_h, ux_h, uy_h, ctrl_h, clip_h = recorded
     _check_suspension_travel(f, q_h[:samples], dt * every, ix, name, t0=k0 * dt)
     block = _assemble_result(tm, f, road, ss, profile, speed_kmh, dt, samples, *recorded, 0.0, name, every,
-                             None if ring is None else ring[:samples], crossings=crossings, row0=k0 // every)
+                             None if ring is None else ring[:samples], crossings=crossings, row0=k0 // every,
+                             kernel_rows=kernel_rows)
     on_block(block)
     return block
 
@@ -1428,7 +1435,14 @@ def _dynamics(tm):
 
 
 def _assemble_result(tm, f, road, ss, profile, speed_kmh, dt, N, q_h, v_h, a_h, ap_h, fz_h, ux_h, uy_h, ctrl_h,
-                     clip_h, wall, name, every=1, ring=None, crossings=None, row0=0):
+                     clip_h, wall, name, every=1, ring=None, crossings=None, row0=0, kernel_rows=None):
+    """The run's result from its recorded rows ``[0, N)``.
+
+    ``kernel_rows``: ``(gv_h, tyre_h)`` as the compiled time step recorded
+    them (``G v`` and the tyres' compression, road slope and contact height,
+    :data:`roadlib.truck.kernel.TYRE_ROWS`); without them (the numpy engine)
+    they are computed here from the states.
+    """
     q, v, a = q_h[:N], v_h[:N], a_h[:N]
     v_state = v - 0.5 * dt * ap_h[:N]  # leapfrog velocities, of t - dt/2
     v_mid = v_state + 0.5 * dt * a
@@ -1468,15 +1482,22 @@ def _assemble_result(tm, f, road, ss, profile, speed_kmh, dt, N, q_h, v_h, a_h, 
                 sig[f"{occ}_{part}_a{c}"] = lin[:, 3 * m + k]
     sig["drive_torque_total"] = total_torque
     sig["steer_angle"] = ctrl_h[:N, 1]
-    pos = f.p0[None, :] + dq @ f.Gpos.T
-    gv, gm = v @ f.G.T, v_mid @ f.G.T
+    gm = v_mid @ f.G.T
     delta = slope = None
-    if ring is None:  # the point tyre's compression on its enveloped road
-        h, slope = road.lookup(pos[:, :n], f.track_offset[None, :])
-        delta = h - pos[:, n:2 * n] + f.r_off
+    if kernel_rows is not None:
+        gv = kernel_rows[0][:N]
+        delta, slope, z_contact = (kernel_rows[1][:N, r] for r in range(3))
     else:
-        if ring.ndim == 3:  # recorded ring states (numpy engine): book their terms
+        pos = f.p0[None, :] + dq @ f.Gpos.T
+        gv = v @ f.G.T
+        z_contact = pos[:, n:2 * n]
+        if ring is None:  # the point tyre's compression on its enveloped road
+            h, slope = road.lookup(pos[:, :n], f.track_offset[None, :])
+            delta = h - z_contact + f.r_off
+        elif ring.ndim == 3:  # recorded ring states (numpy engine): book their terms
             ring = _ring_terms(f, road, dt, pos, gv, gm, ux_h[:N], ring)
+    if ring is not None:
+        delta = slope = None  # (the ring's terms replace the point tyre's)
     for nm, value in _powers(tm, f, dt, q, v, v_mid, gv, gm, fz_h[:N], ux_h[:N], uy_h[:N], total_torque,
                              clip_h[:N] / every, delta, slope, ring).items():
         sig[f"power_{nm}"] = value
@@ -1495,7 +1516,7 @@ def _assemble_result(tm, f, road, ss, profile, speed_kmh, dt, N, q_h, v_h, a_h, 
         pe_g = tm.total_mass * g * com[:, 1]  # gravity's potential: m g z_com
     else:  # the tree lacks the rings: add them at their wheel centres (+ u_z for the centre of mass)
         m_tree = tm.total_mass - n * f.rt.ring_mass
-        z_wheels = (pos[:, n:2 * n] + f.R).sum(axis=1)
+        z_wheels = (z_contact + f.R).sum(axis=1)
         pe_g = g * (m_tree * com[:, 1] + f.rt.ring_mass * z_wheels)
         com[:, 1] = (m_tree * com[:, 1] + f.rt.ring_mass * (z_wheels + ring[:, 5])) / tm.total_mass
         com_v = (m_tree * com_v + ring[:, 6]) / tm.total_mass
