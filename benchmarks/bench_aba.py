@@ -25,9 +25,9 @@ from roadlib.truck.simulate import _get_model, _linearised
 
 
 @njit(cache=True)
-def _calls(n, q, v, tau, out, joints, placement, inertias, gravity, frames, vectors, IA, small, work):
+def _calls(n, q, v, tau, out, joints, placement, inertias, leaf, gravity, frames, vectors, IA, small, work):
     for _ in range(n):
-        aba(q, v, tau, out, joints, placement, inertias, gravity, frames, vectors, IA, small, work)
+        aba(q, v, tau, out, joints, placement, inertias, leaf, gravity, frames, vectors, IA, small, work)
 
 
 def main(argv=None):

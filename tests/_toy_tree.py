@@ -25,4 +25,7 @@ def toy_model():
     body(b, pin.JointModelPZ(), "e")
     f = body(a, pin.JointModelRX(), "f")
     body(f, pin.JointModelPY(), "g")
+    # a wheel: a leaf symmetric about its spin axis (roadlib.truck.articulated's constant-leaf path)
+    wheel = model.addJoint(f, pin.JointModelRY(), placement(), "wheel")
+    model.appendBodyToJoint(wheel, pin.Inertia(3.0, np.zeros(3), np.diag([0.4, 0.7, 0.4])), pin.SE3.Identity())
     return model

@@ -57,6 +57,14 @@ def test_aba_on_a_tree_with_rotated_placements():
         got = dyn(q, v, tau)
         assert np.abs(got - ref).max() <= 1e-12 * np.abs(ref).max()
     assert not dyn.joints[1:, 5].any()  # (every placement was rotated)
+    assert dyn.joints[:, 6].sum() == 1  # the wheel, and only it, takes the constant-leaf path
+
+
+def test_the_truck_wheels_take_the_constant_leaf_path():
+    tm = _get_model(TruckParameters(), "point")
+    dyn = _dynamics(tm.model)
+    spins = {tm.model.joints[int(i)].idx_v for i in np.flatnonzero(dyn.joints[:, 6])}
+    assert spins == set(int(j) for j in tm.tyre_spin)  # every wheel's spin joint (dual wheels share one)
 
 
 def test_the_comparison_can_fail():

@@ -67,7 +67,8 @@ class Dynamics:
         nj = len(tree.mass)
         self.tree = tree
         self.inertias = spatial_inertias(tree)
-        # per joint: 0 kind, 1 axis, 2 parent, 3 first coordinate, 4 has mass, 5 placement rotation is identity
+        # per joint: 0 kind, 1 axis, 2 parent, 3 first coordinate, 4 has mass, 5 placement rotation is identity,
+        # 6 a symmetric leaf (see _constant_leaves)
         self.joints = np.zeros((nj, 6), np.intp)
         self.joints[:, 0] = tree.kind
         self.joints[:, 1] = tree.axis
@@ -76,8 +77,46 @@ class Dynamics:
         self.joints[:, 4] = tree.mass > 0.0
         self.joints[:, 5] = [np.array_equal(r, np.eye(3)) for r in tree.rot]
         self.placement = np.concatenate([tree.rot.reshape(nj, 9), tree.pos], axis=1)  # (nj, 12)
+        self.leaf = self._constant_leaves(tree)
         self.gravity = np.array([0.0, 0.0, -float(gravity_z), 0.0, 0.0, 0.0])  # the base's acceleration
         self.scratch = self.new_scratch()
+
+    def _constant_leaves(self, tree):
+        """Leaves whose articulated inertia reaches their parent unchanged by the joint's motion.
+
+        A revolute leaf whose body is symmetric about the joint's axis (a
+        wheel on its spin joint: centre of mass on the axis, equal moments
+        across it) has ``Ia = I - U U^T / D`` constant in its own frame and
+        invariant under the joint's rotation, so ``X^T Ia X`` is the same at
+        every angle. Flagged in ``joints[:, 6]``; ``leaf[i, 0]`` is its
+        ``Ia``, ``leaf[i, 1]`` its ``X^T Ia X`` at angle 0.
+        """
+        nj = len(tree.mass)
+        leaf = np.zeros((nj, 2, 6, 6))
+        flags = np.zeros(nj, np.intp)
+        children = np.bincount(tree.parent[1:], minlength=nj)
+        for i in range(1, nj):
+            ax = tree.axis[i]
+            if tree.kind[i] != REVOLUTE or children[i] or tree.mass[i] == 0.0:
+                continue
+            b, d = (ax + 1) % 3, (ax + 2) % 3
+            c, Ic = tree.lever[i], tree.inertia[i]
+            if c[b] != 0.0 or c[d] != 0.0 or Ic[b, b] != Ic[d, d] or Ic[b, d] != 0.0 or Ic[ax, b] != 0.0 \
+                    or Ic[ax, d] != 0.0:
+                continue
+            I6 = self.inertias[i]
+            ai = 3 + ax
+            Ia = I6 - np.outer(I6[:, ai], I6[ai, :]) / I6[ai, ai]
+            R, t = tree.rot[i], tree.pos[i]
+            tx = np.array([[0.0, -t[2], t[1]], [t[2], 0.0, -t[0]], [-t[1], t[0], 0.0]])
+            X = np.zeros((6, 6))
+            X[:3, :3] = X[3:, 3:] = R.T
+            X[:3, 3:] = -R.T @ tx
+            leaf[i, 0] = Ia
+            leaf[i, 1] = X.T @ Ia @ X
+            flags[i] = 1
+        self.joints = np.concatenate([self.joints, flags[:, None]], axis=1)
+        return leaf
 
     def new_scratch(self):
         """Scratch space for one caller (each run has its own: runs may share a process's threads).
@@ -92,7 +131,7 @@ class Dynamics:
 
     def arrays(self, scratch=None):
         """The arguments of :func:`aba` after ``q, v, tau, out``."""
-        return (self.joints, self.placement, self.inertias, self.gravity) + (scratch or self.scratch)
+        return (self.joints, self.placement, self.inertias, self.leaf, self.gravity) + (scratch or self.scratch)
 
     def __call__(self, q, v, tau, out=None):
         """Joint accelerations ``pin.aba(model, data, q, v, tau)`` of the tree, 1/s^2 or m/s^2."""
@@ -173,7 +212,7 @@ def _shift_into(W, m, p0, p1, p2, IA, target):
 
 
 @njit(cache=True, error_model="numpy")
-def aba(q, v, tau, out, joints, placement, inertias, gravity, F, V, IA, small, W):
+def aba(q, v, tau, out, joints, placement, inertias, leaf, gravity, F, V, IA, small, W):
     """Joint accelerations of the tree into ``out`` (the arrays of :class:`Dynamics`)."""
     nj = joints.shape[0]
     for i in range(1, nj):
@@ -283,7 +322,20 @@ def aba(q, v, tau, out, joints, placement, inertias, gravity, F, V, IA, small, W
     for i in range(nj - 1, 0, -1):
         kind, ax, p, j = joints[i, 0], joints[i, 1], joints[i, 2], joints[i, 3]
         # Ia = IA - U D^-1 U^T into W[0]; pa = pA + Ia c + U D^-1 u into the acceleration row
-        if kind != 2:
+        if joints[i, 6]:  # a symmetric leaf: Ia and its image in the parent are constants
+            ai = 3 + ax
+            di = 1.0 / IA[i, ai, ai]
+            u = tau[j] - V[i, _PA, ai]
+            small[i, 0, 0] = di
+            small[i, 0, 3] = u
+            for r in range(6):
+                V[i, _U0, r] = IA[i, r, ai]
+            for r in range(6):
+                s = V[i, _PA, r] + V[i, _U0, r] * di * u
+                for c in range(6):
+                    s += leaf[i, 0, r, c] * V[i, _C, c]
+                V[i, _ACC, r] = s
+        elif kind != 2:
             ai = 3 + ax if kind == REVOLUTE else ax
             di = 1.0 / IA[i, ai, ai]
             u = tau[j] - V[i, _PA, ai]
@@ -347,7 +399,11 @@ def aba(q, v, tau, out, joints, placement, inertias, gravity, F, V, IA, small, W
         if p == 0:
             continue
         t0, t1, t2 = F[i, 9], F[i, 10], F[i, 11]
-        if joints[i, 5] and kind == PRISMATIC:  # R is the identity
+        if joints[i, 6]:
+            for r in range(6):
+                for c in range(6):
+                    IA[p, r, c] += leaf[i, 1, r, c]
+        elif joints[i, 5] and kind == PRISMATIC:  # R is the identity
             _shift_into(W, 0, t0, t1, t2, IA, p)
         else:
             _rotate(W, F, i, ax, 1 if joints[i, 5] and kind == REVOLUTE else 2)

@@ -46,6 +46,8 @@ N_MAT = 8
 # tw: per-tyre work rows
 TW_FZ, TW_DELTA, TW_SLOPE, TW_PSI, TW_SLIP, TW_AX, TW_AZ, TW_AOM, TW_VX, TW_VZ, TW_OM, TW_RES, TW_MRR, TW_Z = range(14)
 N_TW = 14
+# scr: scratch rows for the step's intermediate vectors (N_SCR rows, as long as the longest)
+N_SCR = 9
 # tyre_h: per recorded step, the rows of tw the result reads (compression, road slope, contact z)
 TYRE_ROWS = (TW_DELTA, TW_SLOPE, TW_Z)
 # ctl: controller state and step summary
@@ -92,7 +94,7 @@ def _sign(x):
 
 
 @njit(cache=True)
-def forces(q, ve, Q, ux, uy, ring, ctl, F, gv, tw, par, ipar, drive_hubs, track_offset, front,
+def forces(q, ve, Q, ux, uy, ring, ctl, F, gv, tw, scr, par, ipar, drive_hubs, track_offset, front,
            sp_data, sp_idx, sp_ptr, p0, q_op, b_eff, d_stop, gap, stop_d, stop_f, stop_c, road3):
     """Generalised forces ``Q`` at (q, ve) and the contact quantities in ``tw``.
 
@@ -104,10 +106,10 @@ def forces(q, ve, Q, ux, uy, ring, ctl, F, gv, tw, par, ipar, drive_hubs, track_
     n = ipar[I_N]
     nv = q.shape[0]
     ring_on = ipar[I_RING] == 1
-    dq = np.empty(nv)
+    dq = scr[0, :nv]  # (scratch rows: no allocation a step)
     for j in range(nv):
         dq[j] = q[j] - q_op[j]
-    pos = np.empty(3 * n)
+    pos = scr[1, :3 * n]
     _matvec(M_GPOS, sp_data, sp_idx, sp_ptr, ipar, dq, pos)
     for i in range(3 * n):
         pos[i] += p0[i]
@@ -202,8 +204,8 @@ def forces(q, ve, Q, ux, uy, ring, ctl, F, gv, tw, par, ipar, drive_hubs, track_
     F[idr + 1] = -(1.0 - par[CAB_SHARE]) * drag
     for i in range(idr + 2, F.shape[0]):
         F[i] = -par[F_PAR] * _sign(gv[i])
-    kq = np.empty(nv)
-    cv = np.empty(nv)
+    kq = scr[2, :nv]
+    cv = scr[3, :nv]
     _matvec(M_GT, sp_data, sp_idx, sp_ptr, ipar, F, Q)
     _matvec(M_K, sp_data, sp_idx, sp_ptr, ipar, q, kq)
     _matvec(M_C, sp_data, sp_idx, sp_ptr, ipar, ve, cv)
@@ -212,7 +214,7 @@ def forces(q, ve, Q, ux, uy, ring, ctl, F, gv, tw, par, ipar, drive_hubs, track_
     for h_ in drive_hubs:
         Q[h_] += ctl[CTL_HUB]
     ns = d_stop.shape[0]
-    d = np.empty(ns)
+    d = scr[4, :ns]
     _matvec(M_BSTOP, sp_data, sp_idx, sp_ptr, ipar, q, d)
     engaged = False
     for r in range(ns):
@@ -220,7 +222,7 @@ def forces(q, ve, Q, ux, uy, ring, ctl, F, gv, tw, par, ipar, drive_hubs, track_
         if abs(d[r]) - gap[r] > 0.0:
             engaged = True
     if engaged:
-        rate = np.empty(ns)
+        rate = scr[5, :ns]
         _matvec(M_BSTOP, sp_data, sp_idx, sp_ptr, ipar, ve, rate)
         last = stop_d.shape[0] - 1
         for r in range(ns):
@@ -239,7 +241,7 @@ def forces(q, ve, Q, ux, uy, ring, ctl, F, gv, tw, par, ipar, drive_hubs, track_
 
 
 @njit(cache=True)
-def ring_terms(a, v, ux, ring, gv, tw, par, ipar, sp_data, sp_idx, sp_ptr, out):
+def ring_terms(a, v, ux, ring, gv, tw, scr, par, ipar, sp_data, sp_idx, sp_ptr, out):
     """The ring tyres' energies and powers at step k, as ``simulate._ring_terms`` books them.
 
     ``out``: ring kinetic energy (leapfrog velocities), elastic energy of
@@ -252,10 +254,10 @@ def ring_terms(a, v, ux, ring, gv, tw, par, ipar, sp_data, sp_idx, sp_ptr, out):
     n = ipar[I_N]
     hdt = par[HDT]
     nv = v.shape[0]
-    v_mid = np.empty(nv)
+    v_mid = scr[6, :nv]
     for j in range(nv):
         v_mid[j] = v[j] + hdt * a[j]
-    gm = np.empty(3 * n)
+    gm = scr[7, :3 * n]
     _matvec(M_GWHEEL, sp_data, sp_idx, sp_ptr, ipar, v_mid, gm)
     m, J = par[M_RING], par[J_RING]
     ke = el = damp = roll = slip = uz = mvx = 0.0
@@ -283,7 +285,7 @@ def ring_terms(a, v, ux, ring, gv, tw, par, ipar, sp_data, sp_idx, sp_ptr, out):
 
 
 @njit(cache=True)
-def advance(k, every, a, q, v, ve, a_prev, Q, ux, uy, ring, ctl, air_t, F, gv, tw,
+def advance(k, every, a, q, v, ve, a_prev, Q, ux, uy, ring, ctl, air_t, F, gv, tw, scr,
             q_h, v_h, a_h, ap_h, fz_h, ux_h, uy_h, ctrl_h, clip_h, ring_h, ring_terms_h, gv_h, tyre_h,
             par, ipar, drive_hubs, track_offset, front, sp_data, sp_idx, sp_ptr, A_axle,
             p0, q_op, b_eff, d_stop, gap, stop_d, stop_f, stop_c, road3, last):
@@ -324,7 +326,7 @@ def advance(k, every, a, q, v, ve, a_prev, Q, ux, uy, ring, ctl, air_t, F, gv, t
                 for r in range(9):
                     for i in range(n):
                         ring_h[kr, r, i] = ring[r, i]
-            ring_terms(a, v, ux, ring, gv, tw, par, ipar, sp_data, sp_idx, sp_ptr, ring_terms_h[kr])
+            ring_terms(a, v, ux, ring, gv, tw, scr, par, ipar, sp_data, sp_idx, sp_ptr, ring_terms_h[kr])
     # tread deflections: slip velocities in the wheel plane, relaxation, friction limit
     kx, ky, mu = par[KX], par[KY], par[MU]
     clip = 0.0
@@ -357,7 +359,7 @@ def advance(k, every, a, q, v, ve, a_prev, Q, ux, uy, ring, ctl, air_t, F, gv, t
         v[j] = v[j] + dt * a[j]
         q[j] = q[j] + dt * v[j]
     if ring_on:  # the rings, on the same half steps
-        gw = np.empty(3 * n)
+        gw = scr[8, :3 * n]
         _matvec(M_GWHEEL, sp_data, sp_idx, sp_ptr, ipar, v, gw)
         for i in range(n):
             for r in range(3):
@@ -392,13 +394,13 @@ def advance(k, every, a, q, v, ve, a_prev, Q, ux, uy, ring, ctl, air_t, F, gv, t
     hdt = par[HDT]
     for j in range(nv):
         ve[j] = v[j] + hdt * a_prev[j]
-    return forces(q, ve, Q, ux, uy, ring, ctl, F, gv, tw, par, ipar, drive_hubs, track_offset, front,
+    return forces(q, ve, Q, ux, uy, ring, ctl, F, gv, tw, scr, par, ipar, drive_hubs, track_offset, front,
                   sp_data, sp_idx, sp_ptr, p0, q_op, b_eff, d_stop, gap, stop_d, stop_f, stop_c, road3)
 
 
 @njit(cache=True)
-def run_steps(k, stop, k0, n_max, joints, placement, inertias, gravity, frames, vectors, IA, small, work,
-              every, a, q, v, ve, a_prev, Q, ux, uy, ring, ctl, air_t, F, gv, tw,
+def run_steps(k, stop, k0, n_max, joints, placement, inertias, leaf, gravity, frames, vectors, IA, small, work,
+              every, a, q, v, ve, a_prev, Q, ux, uy, ring, ctl, air_t, F, gv, tw, scr,
               q_h, v_h, a_h, ap_h, fz_h, ux_h, uy_h, ctrl_h, clip_h, ring_h, ring_terms_h, gv_h, tyre_h,
               par, ipar, drive_hubs, track_offset, front, sp_data, sp_idx, sp_ptr, A_axle,
               p0, q_op, b_eff, d_stop, gap, stop_d, stop_f, stop_c, road3):
@@ -411,8 +413,8 @@ def run_steps(k, stop, k0, n_max, joints, placement, inertias, gravity, frames, 
     """
     status = 0
     while True:
-        aba(q, ve, Q, a, joints, placement, inertias, gravity, frames, vectors, IA, small, work)
-        status = advance(k - k0, every, a, q, v, ve, a_prev, Q, ux, uy, ring, ctl, air_t, F, gv, tw,
+        aba(q, ve, Q, a, joints, placement, inertias, leaf, gravity, frames, vectors, IA, small, work)
+        status = advance(k - k0, every, a, q, v, ve, a_prev, Q, ux, uy, ring, ctl, air_t, F, gv, tw, scr,
                          q_h, v_h, a_h, ap_h, fz_h, ux_h, uy_h, ctrl_h, clip_h, ring_h, ring_terms_h, gv_h, tyre_h,
                          par, ipar, drive_hubs, track_offset, front, sp_data, sp_idx, sp_ptr, A_axle,
                          p0, q_op, b_eff, d_stop, gap, stop_d, stop_f, stop_c, road3, k == n_max - 1)

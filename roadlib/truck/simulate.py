@@ -973,6 +973,7 @@ def simulate(profile, speed_kmh: float = 100.0, params: TruckParameters | None =
         ctl[kernel.CTL_INTEG] = integ
         ctl[kernel.CTL_HUB] = t_hub
         tw = np.zeros((kernel.N_TW, n))
+        scr = np.zeros((kernel.N_SCR, max(nv, 3 * n, len(f.d_stop))))
         ring_c = np.zeros((9, n))
         ring_terms_b = np.empty((rows if ring_on else hist + 1, 7))
         ring_terms_h = ring_terms_b[hist:]
@@ -986,10 +987,10 @@ def simulate(profile, speed_kmh: float = 100.0, params: TruckParameters | None =
         # the end-of-run check looks back on velocities alone)
         gv_h = np.empty((rows - hist, len(gv_c)))
         tyre_h = np.empty((rows - hist, len(kernel.TYRE_ROWS), n))
-        args_state = (ve, a_prev_c, Qc, ux, uy, ring_c, ctl, air_t, F_c, gv_c, tw,
+        args_state = (ve, a_prev_c, Qc, ux, uy, ring_c, ctl, air_t, F_c, gv_c, tw, scr,
                       q_h, v_h, a_h, ap_h, fz_h, ux_h, uy_h, ctrl_h, clip_h, ring_h, ring_terms_h, gv_h, tyre_h)
         kernel_rows = (gv_h, tyre_h)
-        status = kernel.forces(q, ve, Qc, ux, uy, ring_c, ctl, F_c, gv_c, tw, *kin.forces_args)
+        status = kernel.forces(q, ve, Qc, ux, uy, ring_c, ctl, F_c, gv_c, tw, scr, *kin.forces_args)
     try:
         if status:
             raise IndexError("tyre position outside the road table")
