@@ -1,16 +1,20 @@
 """Speed of the truck model: one 1 km run at 100 km/h, and a batch on all cores.
 
 Prints, for each tyre model (the rigid ring and the point tyre) and each
-engine (the compiled time step, ``engine="compiled"``, and the numpy
-reference it replaced, ``engine="numpy"``, measured in the same run), the
-wall time of a 1 km run (36 s on the profile plus approach and exit), the
-time in its time loop, and the real-time factors on one core; then the
-throughput of a batch of runs (the default tyre and engine) spread over
-worker processes, with the implied time of the article's 270-profile study.
-Usage::
+engine (the compiled time loop, ``engine="compiled"``, and the numpy
+reference, ``engine="numpy"``), the wall time of a 1 km run (36 s on the
+profile plus approach and exit), the time in its time loop, and the
+real-time factors on one core (BLAS limited to one thread, as in the
+study's workers); beside them the previous implementation, a git commit of
+this repository checked out into a temporary worktree and timed in the same
+run, on the same profiles (``--previous``, default the compiled engine as
+it was before the whole loop was compiled: ``pin.aba`` from Python a
+step); then the throughput of a batch of runs (the default tyre and engine)
+spread over worker processes, with the implied time of the article's
+270-profile study. Usage::
 
     python benchmarks/bench_truck.py [--repeat 3] [--batch 8] [--workers 2] [--tyres ring,point]
-        [--engines compiled,numpy]
+        [--engines compiled,numpy] [--previous da380c5 | --previous none]
 
 Targets: issue 10, 10x real time with the ring tyre; issue 13, 20x (ring)
 and 50x (point) for one run on one core.
@@ -20,8 +24,15 @@ from __future__ import annotations
 import argparse
 import os
 import statistics
+import subprocess
+import sys
+import tempfile
 import time
 from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+PREVIOUS = "da380c5"  # stop 20's end: the compiled step between calls of pin.aba from Python
 
 
 def _profile(seed):
@@ -52,6 +63,48 @@ def _run(seed, tyre=None, engine="compiled"):
     return time.perf_counter() - t0, float(r.time[-1]), r.wall_time
 
 
+def _previous(ref, tyre, repeat):
+    """Median (wall, loop, simulated) of ``repeat`` runs of the code at git ``ref``, or None with why not."""
+    root = HERE.parent
+    with tempfile.TemporaryDirectory() as tmp:
+        tree = Path(tmp) / "previous"
+        add = subprocess.run(["git", "-C", str(root), "worktree", "add", "--detach", str(tree), ref],
+                             capture_output=True, text=True)
+        if add.returncode:
+            return None, f"git worktree add {ref} failed: {add.stderr.strip()}"
+        try:
+            script = (
+                "import sys, statistics, time\n"
+                f"sys.path.insert(0, {str(HERE)!r})\n"
+                "import roadlib\n"
+                f"assert roadlib.__file__.startswith({str(tree)!r}), roadlib.__file__\n"
+                "from roadlib.truck import simulate\n"
+                "from bench_truck import _profile, _one_thread\n"
+                "_one_thread()\n"
+                f"simulate(_profile(0), tyre={tyre!r})\n"
+                "out = []\n"
+                f"for i in range({repeat}):\n"
+                "    p = _profile(1 + i); t0 = time.perf_counter(); r = simulate(p, tyre=" + repr(tyre) + ")\n"
+                "    out.append((time.perf_counter() - t0, r.wall_time, float(r.time[-1])))\n"
+                "print(*(statistics.median(o[k] for o in out) for k in range(3)))\n")
+            env = dict(os.environ, PYTHONPATH=str(tree))
+            run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, env=env,
+                                 cwd=tmp)
+            if run.returncode:
+                return None, f"the run at {ref} failed: {run.stderr.strip().splitlines()[-1:]}"
+            return tuple(float(x) for x in run.stdout.split()[-3:]), ""
+        finally:
+            subprocess.run(["git", "-C", str(root), "worktree", "remove", "--force", str(tree)],
+                           capture_output=True)
+
+
+def _one_thread():
+    """One BLAS thread in this process: a run on one core (as the study's workers run)."""
+    from roadlib.study import _one_blas_thread
+
+    _one_blas_thread()
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=3, help="single-core runs to time (median reported)")
@@ -59,9 +112,12 @@ def main(argv=None):
     ap.add_argument("--workers", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--tyres", default="ring,point", help="tyre models to time, comma-separated")
     ap.add_argument("--engines", default="compiled,numpy", help="engines to time, comma-separated")
+    ap.add_argument("--previous", default=PREVIOUS,
+                    help="git commit to time beside the current code ('none' to skip)")
     args = ap.parse_args(argv)
 
     print(f"machine load before: {os.getloadavg()[0]:.2f} (1-min average)")
+    _one_thread()
     for tyre in args.tyres.split(","):
         for engine in args.engines.split(","):
             _run(0, tyre, engine)  # warm-up: imports, compilation or its cache, model build
@@ -72,6 +128,15 @@ def main(argv=None):
             print(f"tyre={tyre} engine={engine}: one 1 km run at 100 km/h: {sim:.2f} s simulated, wall {wall:.2f} s "
                   f"(time loop {loop:.2f} s), real-time factor {sim / wall:.1f}x on one core "
                   f"({sim / loop:.1f}x in the time loop)")
+        if args.previous != "none":
+            got, why = _previous(args.previous, tyre, args.repeat)
+            if got is None:
+                print(f"tyre={tyre} previous implementation ({args.previous}): not measured, {why}")
+            else:
+                wall, loop, sim = got
+                print(f"tyre={tyre} previous implementation (git {args.previous}, compiled engine): wall {wall:.2f} s "
+                      f"(time loop {loop:.2f} s), real-time factor {sim / wall:.1f}x on one core "
+                      f"({sim / loop:.1f}x in the time loop)")
 
     t0 = time.perf_counter()
     with ProcessPoolExecutor(max_workers=args.workers) as pool:
