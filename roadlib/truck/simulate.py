@@ -929,9 +929,10 @@ def simulate(profile, speed_kmh: float = 100.0, params: TruckParameters | None =
         ring = np.array(ss["ring"], float)
         ar_prev = np.zeros((3, n))
         G_wheel = np.ascontiguousarray(np.vstack([f.G[:n], f.G[3 * n:4 * n], f.G[4 * n:5 * n]]))
-        ring_h_b = np.empty((rows, 9, n))  # per sample: the six states and the accelerations before
-    if not ring_on:
-        ring_h_b = np.empty((rows, 1, 1))
+    # per sample, the rings' six states and their accelerations before: the numpy engine books the ring's
+    # energy terms from them afterwards, the compiled one as it goes (it keeps them for keep_states only)
+    keep_ring_rows = ring_on and (engine != "compiled" or keep_states)
+    ring_h_b = np.empty((rows, 9, n) if keep_ring_rows else (rows, 1, 1))
 
     def views():  # the rows the loop writes into, the block's row 0 first
         return (q_h_b[hist:], v_h_b[hist:], a_h_b[hist:], ap_h_b[hist:], fz_h_b[hist:], ux_h_b[hist:],
