@@ -66,7 +66,9 @@ MODULES = {
     "synth": ("roadlib/synth.py", ["tests/test_synth.py", "tests/test_iso8608_class.py"], None),
     # (the compiled step, roadlib/truck/kernel.py, cannot carry mutmut's trampolines
     # through Numba; it is held to the numpy reference by tests/test_truck_kernel.py,
-    # which therefore also catches the reference's mutants)
+    # which therefore also catches the reference's mutants; likewise the compiled
+    # ABA and kinematics, articulated.py and kinematics.py, are held to Pinocchio
+    # by test_truck_articulated.py and test_truck_kinematics.py)
     "tyre": ("roadlib/truck/tyre.py",
              ["tests/test_truck.py", "tests/test_truck_forces_mutation.py", "tests/test_truck_kernel.py"], None),
     # the truck's force evaluation: the methods of the simulator's _Forces class
