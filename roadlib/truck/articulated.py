@@ -2,11 +2,12 @@
 
 :func:`roadlib.truck.simulate` needs the joint accelerations of the 45-DoF
 tree once a 1 ms step: ``a = ABA(q, v, tau)``. Called from Python,
-Pinocchio's ``pin.aba`` takes about 12 us of a step of about 23 us; the rest
-is the Python around it and the dispatch into the compiled force kernel.
+Pinocchio's ``pin.aba`` took about 13 us of a step of about 23 us; the rest
+was the Python around it and the dispatch into the compiled force kernel.
 This module runs the same algorithm inside Numba, so that the whole time
 loop between two of the run's checks is one compiled call
-(:func:`roadlib.truck.kernel.run_steps`).
+(:func:`roadlib.truck.kernel.run_steps`): 5.4 us a step
+(``benchmarks/bench_aba.py``).
 
 It is Featherstone's three passes [1]_ (table 7.1), with motion vectors
 ordered ``[linear; angular]`` as Pinocchio orders them, written for the
@@ -19,13 +20,17 @@ structure of this tree rather than with general 6x6 products:
 * the parent-to-child transform is a rotation ``R`` and a translation ``p``;
   an articulated inertia moves to the parent as its 3x3 blocks,
   ``A' = R A R^T`` etc., then shifted by ``p`` (``B'' = B' - A' [p]x``,
-  ``C'' = C' + [p]x B'' - B'^T [p]x``), and the rotation is skipped where
-  ``R`` is the identity (the prismatic joints);
-* bodies without mass carry no bias force and start with a zero inertia.
+  ``C'' = C' + [p]x B'' - B'^T [p]x``); the rotation is skipped where
+  ``R`` is the identity (the prismatic joints), and a rotation about a frame
+  axis (the revolute joints) mixes two rows and two columns only;
+* bodies without mass carry no bias force and start with a zero inertia;
+* a leaf symmetric about its revolute axis (a wheel on its spin joint) hands
+  its parent the same articulated inertia at every angle, computed once.
 
 Held to ``pin.aba`` within 1e-12 of the largest acceleration on random
-states near and far from the steady state, for both tyre trees
-(``tests/test_truck_articulated.py``); ``benchmarks/bench_aba.py`` times it.
+states near and far from the steady state, for both tyre trees and for a
+small tree with rotated placements (``tests/test_truck_articulated.py``);
+``benchmarks/bench_aba.py`` times it.
 
 References
 ----------
