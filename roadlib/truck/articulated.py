@@ -258,25 +258,18 @@ def aba(q, v, tau, out, joints, placement, inertias, leaf, gravity, F, V, IA, sm
         for r in range(3):
             V[i, _VEL, r] = F[i, r] * l0 + F[i, 3 + r] * l1 + F[i, 6 + r] * l2
             V[i, _VEL, 3 + r] = F[i, r] * w0 + F[i, 3 + r] * w1 + F[i, 6 + r] * w2
-        vJ0 = vJ1 = vJ2 = vJ3 = vJ4 = vJ5 = 0.0
         cj3 = cj4 = cj5 = 0.0
-        if kind == REVOLUTE:
-            V[i, _VEL, 3 + ax] += v[j]
-            if ax == 0:
-                vJ3 = v[j]
-            elif ax == 1:
-                vJ4 = v[j]
-            else:
-                vJ5 = v[j]
-        elif kind == PRISMATIC:
-            V[i, _VEL, ax] += v[j]
-            if ax == 0:
-                vJ0 = v[j]
-            elif ax == 1:
-                vJ1 = v[j]
-            else:
-                vJ2 = v[j]
+        if kind != 2:  # vJ = S qdot: the unit column ai (angular for a revolute joint)
+            ai = 3 + ax if kind == REVOLUTE else ax
+            V[i, _VEL, ai] += v[j]
+            vJ0 = v[j] if ai == 0 else 0.0
+            vJ1 = v[j] if ai == 1 else 0.0
+            vJ2 = v[j] if ai == 2 else 0.0
+            vJ3 = v[j] if ai == 3 else 0.0
+            vJ4 = v[j] if ai == 4 else 0.0
+            vJ5 = v[j] if ai == 5 else 0.0
         else:
+            vJ0 = vJ1 = vJ2 = 0.0
             s1, c1 = np.sin(q[j + 1]), np.cos(q[j + 1])
             s2, c2 = np.sin(q[j + 2]), np.cos(q[j + 2])
             d0, d1, d2 = v[j], v[j + 1], v[j + 2]
@@ -327,20 +320,7 @@ def aba(q, v, tau, out, joints, placement, inertias, leaf, gravity, F, V, IA, sm
     for i in range(nj - 1, 0, -1):
         kind, ax, p, j = joints[i, 0], joints[i, 1], joints[i, 2], joints[i, 3]
         # Ia = IA - U D^-1 U^T into W[0]; pa = pA + Ia c + U D^-1 u into the acceleration row
-        if joints[i, 6]:  # a symmetric leaf: Ia and its image in the parent are constants
-            ai = 3 + ax
-            di = 1.0 / IA[i, ai, ai]
-            u = tau[j] - V[i, _PA, ai]
-            small[i, 0, 0] = di
-            small[i, 0, 3] = u
-            for r in range(6):
-                V[i, _U0, r] = IA[i, r, ai]
-            for r in range(6):
-                s = V[i, _PA, r] + V[i, _U0, r] * di * u
-                for c in range(6):
-                    s += leaf[i, 0, r, c] * V[i, _C, c]
-                V[i, _ACC, r] = s
-        elif kind != 2:
+        if kind != 2:
             ai = 3 + ax if kind == REVOLUTE else ax
             di = 1.0 / IA[i, ai, ai]
             u = tau[j] - V[i, _PA, ai]
@@ -348,11 +328,12 @@ def aba(q, v, tau, out, joints, placement, inertias, leaf, gravity, F, V, IA, sm
             small[i, 0, 3] = u
             for r in range(6):
                 V[i, _U0, r] = IA[i, r, ai]
+            constant = joints[i, 6]  # a symmetric leaf: Ia (and its image in the parent) are constants
             for r in range(6):
                 Ur = V[i, _U0, r] * di
                 s = V[i, _PA, r] + Ur * u
                 for c in range(6):
-                    W[0, r, c] = IA[i, r, c] - Ur * V[i, _U0, c]
+                    W[0, r, c] = leaf[i, 0, r, c] if constant else IA[i, r, c] - Ur * V[i, _U0, c]
                     s += W[0, r, c] * V[i, _C, c]
                 V[i, _ACC, r] = s
         else:
