@@ -332,9 +332,13 @@ def aba(q, v, tau, out, joints, placement, inertias, leaf, gravity, F, V, IA, sm
             for r in range(6):
                 Ur = V[i, _U0, r] * di
                 s = V[i, _PA, r] + Ur * u
-                for c in range(6):
-                    W[0, r, c] = leaf[i, 0, r, c] if constant else IA[i, r, c] - Ur * V[i, _U0, c]
-                    s += W[0, r, c] * V[i, _C, c]
+                if constant:
+                    for c in range(6):
+                        s += leaf[i, 0, r, c] * V[i, _C, c]
+                else:
+                    for c in range(6):
+                        W[0, r, c] = IA[i, r, c] - Ur * V[i, _U0, c]
+                        s += W[0, r, c] * V[i, _C, c]
                 V[i, _ACC, r] = s
         else:
             for c in range(3):  # U = IA S
