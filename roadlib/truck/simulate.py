@@ -167,6 +167,7 @@ import pinocchio as pin
 from .._checks import positive_number
 from . import kernel
 from ._sparse import Sparse
+from ._tyre_powers import point_tyre_powers
 from .articulated import Dynamics
 from .kinematics import Tree, energy_and_centre_of_mass
 from .model import DRIVE_AXLES, TYRE_NAMES, TruckModel, build_model, contact_jacobians
@@ -1318,12 +1319,15 @@ def _accelerometers(jacobians, dq, a, gravity_world):
     ``jacobians``: one entry of :func:`_point_jacobians` a point (their
     products are taken together, one matrix product for all points).
     """
-    lin = a @ np.vstack([j[0] for j in jacobians]).T
-    tilt = dq @ np.vstack([j[1] for j in jacobians]).T
-    for k, (_, _, _, R0) in enumerate(jacobians):
-        cols = slice(3 * k, 3 * k + 3)
-        lin[:, cols] += np.cross(tilt[:, cols], R0.T @ gravity_world)
-    return lin
+    # dtheta x g_body is linear in dtheta: as a row, dtheta^T [g_body]x, so the tilt term is dq times
+    # one (nv, 3 points) matrix
+    tilt = np.hstack([Ja.T @ _skew(R0.T @ gravity_world) for _, Ja, _, R0 in jacobians])
+    return a @ np.vstack([j[0] for j in jacobians]).T + dq @ tilt
+
+
+def _skew(g):
+    """[g]x: the matrix of the cross product g x (.)."""
+    return np.array([[0.0, -g[2], g[1]], [g[2], 0.0, -g[0]], [-g[1], g[0], 0.0]])
 
 
 def _ring_terms(f, road, dt, pos, gv, gm, ux, ring_h):
@@ -1377,22 +1381,22 @@ def _powers(tm, f, dt, q, v, vm, gv, gm, fz, ux, uy, torque, clip, delta, slope,
     i = f.i_drag
     out["drive"] = torque / len(f.drive_hubs) * vm[:, f.drive_hubs].sum(axis=1)
     out["drag"] = drag * (f.cab_share * gm[:, i] + (1.0 - f.cab_share) * gm[:, i + 1])
-    if ring is None:  # the rolling moment on each wheel times its rotation speed
-        out["rolling"] = f.cr * f.R * (fz * np.abs(gm[:, 4 * n:5 * n])).sum(axis=1)
+    if ring is None:  # rolling moments, tyre dampers, tread slip, parasitic rows
+        tyres = point_tyre_powers(f, fz, delta, slope, gv, gm, ux, uy)
+        out["rolling"] = tyres["rolling"]
+        out["parasitic"] = tyres["parasitic"]
     else:
         out["rolling"] = ring[:, 3]
-    out["parasitic"] = f.f_par * (np.sign(gv[:, i + 2:]) * gm[:, i + 2:]).sum(axis=1)
+        out["parasitic"] = f.f_par * (np.sign(gv[:, i + 2:]) * gm[:, i + 2:]).sum(axis=1)
     out["suspension_damping"] = f.sparse("damping_suspension").bilinear(v, vm)
     stop_loss, _ = _stop_terms(f, q, v, vm)
     out["mount_damping"] = f.sparse("damping_mounts").bilinear(v, vm) + stop_loss
-    vxabs = np.abs(gv[:, :n])
     if ring is None:
-        rate = slope * gm[:, :n] - gm[:, 3 * n:4 * n]
-        out["tyre_damping"] = (np.where(delta > 0.0, fz - f.k * delta, 0.0) * rate).sum(axis=1)
-        out["slip"] = (vxabs * (f.kx / f.sigx * ux ** 2 + f.ky / f.sigy * uy ** 2)).sum(axis=1) + clip / dt
+        out["tyre_damping"] = tyres["tyre_damping"]
+        out["slip"] = tyres["slip"] + clip / dt
     else:  # sidewall and residual dampers; tread slip on the ring, lateral slip on the wheel
         out["tyre_damping"] = ring[:, 2]
-        out["slip"] = ring[:, 4] + (vxabs * (f.ky / f.sigy * uy ** 2)).sum(axis=1) + clip / dt
+        out["slip"] = ring[:, 4] + (np.abs(gv[:, :n]) * (f.ky / f.sigy * uy ** 2)).sum(axis=1) + clip / dt
     return out
 
 
