@@ -153,3 +153,30 @@ def test_end_stop_terms_on_the_engaged_rows_equal_those_on_every_row(params):
     np.testing.assert_allclose(loss, loss_all, rtol=1e-12, atol=1e-12 * np.abs(loss_all).max())
     np.testing.assert_allclose(energy, energy_all, rtol=1e-12, atol=0)
     np.testing.assert_allclose(_stop_terms(f, q)[1], energy_all, rtol=1e-12, atol=0)
+
+
+def test_point_tyre_powers_equal_the_formulas_written_with_numpy(params):
+    from roadlib.truck._tyre_powers import point_tyre_powers
+    from roadlib.truck.simulate import _get_model, _linearised
+
+    _, f = _linearised(_get_model(params, "point"), 100.0)
+    n, N = f.n, 300
+    rng = np.random.default_rng(12)
+    delta = rng.normal(0.0, 0.01, (N, n))  # some tyres off the ground
+    fz = np.where(delta > 0, np.maximum(f.k * delta + rng.normal(0, 500, (N, n)), 0.0), 0.0)
+    slope = rng.normal(0, 0.05, (N, n))
+    gv, gm = rng.normal(0, 1, (N, f.G.shape[0])), rng.normal(0, 1, (N, f.G.shape[0]))
+    gv[:, f.i_drag + 2:][rng.random((N, f.G.shape[0] - f.i_drag - 2)) < 0.1] = 0.0  # sign 0
+    ux, uy = rng.normal(0, 1e-3, (N, n)), rng.normal(0, 1e-3, (N, n))
+    got = point_tyre_powers(f, fz, delta, slope, gv, gm, ux, uy)
+    i = f.i_drag
+    expect = {
+        "rolling": f.cr * f.R * (fz * np.abs(gm[:, 4 * n:5 * n])).sum(axis=1),
+        "tyre_damping": (np.where(delta > 0.0, fz - f.k * delta, 0.0)
+                         * (slope * gm[:, :n] - gm[:, 3 * n:4 * n])).sum(axis=1),
+        "slip": (np.abs(gv[:, :n]) * (f.kx / f.sigx * ux ** 2 + f.ky / f.sigy * uy ** 2)).sum(axis=1),
+        "parasitic": f.f_par * (np.sign(gv[:, i + 2:]) * gm[:, i + 2:]).sum(axis=1),
+    }
+    for name, value in expect.items():
+        assert np.abs(value).max() > 0
+        np.testing.assert_allclose(got[name], value, rtol=1e-12, atol=1e-12 * np.abs(value).max(), err_msg=name)
