@@ -180,3 +180,46 @@ def test_point_tyre_powers_equal_the_formulas_written_with_numpy(params):
     for name, value in expect.items():
         assert np.abs(value).max() > 0
         np.testing.assert_allclose(got[name], value, rtol=1e-12, atol=1e-12 * np.abs(value).max(), err_msg=name)
+
+
+def test_the_compiled_screen_flags_every_condition_the_checks_act_on():
+    """kernel.flagged decides when the Python checks run: each of their conditions alone must raise it."""
+    nv, n_axles = 8, 3
+    q_ref = np.array([0.1, 0.2, 0.3])
+    vib_pos = np.array([1, 2, 3])
+    vib = np.array([1, 2, 3, 4])
+    ix = 0
+    lim = np.array([0.25, 0.16, -10.0, 10.0, ix, 13.9, -np.inf])  # compression, airborne, x range, speeds
+
+    def state():
+        q = np.zeros(nv)
+        q[vib_pos] = q_ref
+        v = np.zeros(nv)
+        v[0] = 27.8
+        ctl = np.zeros(kernel.N_CTL)
+        ctl[kernel.CTL_DMAX] = 0.05
+        return q, v, ctl, np.zeros(n_axles)
+
+    def screen(q, v, ctl, air_t, limits=lim):
+        return kernel.flagged(q, v, ctl, air_t, vib_pos, q_ref, vib, limits)
+
+    assert not screen(*state())
+    cases = {
+        "non-finite q": lambda q, v, c, a: q.__setitem__(5, np.nan),
+        "non-finite v": lambda q, v, c, a: v.__setitem__(6, np.inf),
+        "runaway position": lambda q, v, c, a: q.__setitem__(2, q_ref[1] + 0.51),
+        "runaway velocity": lambda q, v, c, a: v.__setitem__(4, -20.5),
+        "bottomed out": lambda q, v, c, a: c.__setitem__(kernel.CTL_DMAX, 0.26),
+        "airborne": lambda q, v, c, a: a.__setitem__(2, 0.17),
+        "off the table (low)": lambda q, v, c, a: q.__setitem__(ix, -10.0),
+        "off the table (high)": lambda q, v, c, a: q.__setitem__(ix, 10.5),
+        "speed collapsed": lambda q, v, c, a: v.__setitem__(0, 13.0),
+    }
+    for name, change in cases.items():
+        s = state()
+        change(*s)
+        assert screen(*s), name
+    s = state()
+    s[1][0] = 5.0
+    assert screen(*s, limits=np.array([0.25, 0.16, -10.0, 10.0, ix, -np.inf, 6.0])), "stop speed"
+    assert not screen(*state(), limits=np.array([0.25, 0.16, -10.0, 10.0, ix, -np.inf, 6.0]))

@@ -9,14 +9,15 @@ does all of it with the same arithmetic, in the same order, as the numpy
 reference (``_Forces.evaluate`` and ``ring_forces``, kept for the steady
 state, the tyre rig and the tests that hold this kernel to them).
 
-:func:`run_steps` runs the steps between two of the run's checks (every 25
-steps) in one call, with the ABA compiled too
-(:mod:`roadlib.truck.articulated`, held to ``pin.aba``)::
+:func:`run_steps` runs a whole block of steps in one call, with the ABA
+compiled too (:mod:`roadlib.truck.articulated`, held to ``pin.aba``), and
+screens the run's checks every 25 steps (:func:`flagged`); it hands control
+back early only where a check has to act, or near the run's end::
 
     status = forces(...)                          # forces of step 0
     while k < n:
         k, status = run_steps(k, stop, ...)       # per step: a = ABA(q, ve, Q); advance(k, a, ...)
-        ...                                       # checks of step k (Python)
+        ...                                       # the checks of step k (Python), which say what happened
 
 The numpy engine keeps calling ``pin.aba`` from Python, one step at a time.
 
@@ -399,7 +400,40 @@ def advance(k, every, a, q, v, ve, a_prev, Q, ux, uy, ring, ctl, air_t, F, gv, t
 
 
 @njit(cache=True)
-def run_steps(k, stop, k0, n_max, joints, placement, inertias, leaf, gravity, frames, vectors, IA, small, work,
+def flagged(q, v, ctl, air_t, vib_pos, q_ref, vib, lim):
+    """Whether any of the run's checks (:func:`roadlib.truck.simulate`'s, every 25 steps) would act now.
+
+    The same conditions as the checks: a non-finite state; a vibrating
+    coordinate more than 0.5 from its steady state or faster than 20; a tyre
+    compressed beyond ``lim[0]``; an axle off the ground longer than
+    ``lim[1]``; the frame's x outside ``(lim[2], lim[3])`` (``lim[4]`` its
+    coordinate); the speed ``v[0]`` below ``lim[5]`` (half the cruise speed,
+    or -inf) or ``lim[6]`` (the stop speed, or -inf). Python then runs the
+    checks themselves, which say what happened.
+    """
+    for j in range(q.shape[0]):
+        if not (np.isfinite(q[j]) and np.isfinite(v[j])):
+            return True
+    for m in range(vib_pos.shape[0]):
+        if abs(q[vib_pos[m]] - q_ref[m]) > 0.5:
+            return True
+    for m in range(vib.shape[0]):
+        if abs(v[vib[m]]) > 20.0:
+            return True
+    if ctl[CTL_DMAX] > lim[0]:
+        return True
+    for a in range(air_t.shape[0]):
+        if air_t[a] > lim[1]:
+            return True
+    x = q[int(lim[4])]
+    if not lim[2] < x < lim[3]:
+        return True
+    return v[0] < lim[5] or v[0] < lim[6]
+
+
+@njit(cache=True)
+def run_steps(k, stop, k0, n_max, hand_back, vib_pos, q_ref, vib, lim,
+              joints, placement, inertias, leaf, gravity, frames, vectors, IA, small, work,
               every, a, q, v, ve, a_prev, Q, ux, uy, ring, ctl, air_t, F, gv, tw, scr,
               q_h, v_h, a_h, ap_h, fz_h, ux_h, uy_h, ctrl_h, clip_h, ring_h, ring_terms_h, gv_h, tyre_h,
               par, ipar, drive_hubs, track_offset, front, sp_data, sp_idx, sp_ptr, A_axle,
@@ -408,8 +442,11 @@ def run_steps(k, stop, k0, n_max, joints, placement, inertias, leaf, gravity, fr
 
     Each step is the articulated-body algorithm (:func:`roadlib.truck.articulated.aba`,
     in place of ``pin.aba``; the tree's arrays from ``Dynamics.arrays()``) and
-    :func:`advance`. Returns the last step taken and :func:`advance`'s status:
-    it stops early at a step whose next forces read outside the road table.
+    :func:`advance`. Every 25 steps the run's checks are screened
+    (:func:`flagged`). Returns the last step taken and :func:`advance`'s
+    status, early at a step whose next forces read outside the road table, a
+    check step that :func:`flagged` marks, or (from step ``hand_back``
+    on) every 125th step, where the caller looks for the end of the run.
     """
     status = 0
     while True:
@@ -420,4 +457,7 @@ def run_steps(k, stop, k0, n_max, joints, placement, inertias, leaf, gravity, fr
                          p0, q_op, b_eff, d_stop, gap, stop_d, stop_f, stop_c, road3, k == n_max - 1)
         if status or k >= stop:
             return k, status
+        if k % 25 == 0:
+            if (k >= hand_back and k % 125 == 0) or flagged(q, v, ctl, air_t, vib_pos, q_ref, vib, lim):
+                return k, status
         k += 1

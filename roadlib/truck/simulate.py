@@ -992,6 +992,12 @@ def simulate(profile, speed_kmh: float = 100.0, params: TruckParameters | None =
         args_state = (ve, a_prev_c, Qc, ux, uy, ring_c, ctl, air_t, F_c, gv_c, tw, scr,
                       q_h, v_h, a_h, ap_h, fz_h, ux_h, uy_h, ctrl_h, clip_h, ring_h, ring_terms_h, gv_h, tyre_h)
         kernel_rows = (gv_h, tyre_h)
+        # the checks below, screened in the compiled loop (kernel.flagged): the same limits
+        lim = np.array([max_compression, airborne_limit, x_lo, x_hi, ix, 0.5 * V if drive else -np.inf,
+                        -np.inf if stop_speed is None else stop_speed])
+        screen = (np.asarray(vib_pos, np.intp), np.ascontiguousarray(q_ref, dtype=float),
+                  np.asarray(vib, np.intp), lim)
+        hand_back = exit_step + settle_steps if max_time_s is None else n_max + 1  # the end-of-run look
         status = kernel.forces(q, ve, Qc, ux, uy, ring_c, ctl, F_c, gv_c, tw, scr, *kin.forces_args)
     try:
         if status:
@@ -1011,10 +1017,10 @@ def simulate(profile, speed_kmh: float = 100.0, params: TruckParameters | None =
                 have_hist = hist
                 k0 = k  # (the loop and the kernel write through views of the same buffers)
             kl = k - k0
-            if compiled:  # up to the next check (every 25 steps), the block's end or the run's, in one call
-                stop = min(k + (-k) % 25, k0 + block_rows * every - 1, n_max - 1)
-                k, status = kernel.run_steps(k, stop, k0, n_max, *dyn_arrays, every, a_c, q, v, *args_state,
-                                             *kin.advance_args)
+            if compiled:  # up to the block's end or the run's in one call, unless a check has to act
+                stop = min(k0 + block_rows * every - 1, n_max - 1)
+                k, status = kernel.run_steps(k, stop, k0, n_max, hand_back, *screen, *dyn_arrays, every, a_c, q, v,
+                                             *args_state, *kin.advance_args)
                 kr = (k - k0) // every
                 vf = v[0]
                 delta_max = ctl[kernel.CTL_DMAX]
