@@ -595,3 +595,13 @@ def test_envelope_ends_stay_level_and_road_table_extent():
         ramp.lookup(np.array([1.9]), np.array([0]))
     with pytest.raises(IndexError):
         ramp.lookup(np.array([7.0]), np.array([0]))
+
+
+def test_default_parameters_are_read_once_and_are_the_files():
+    from roadlib.truck.parameters import default_parameters
+
+    a, b = default_parameters(), default_parameters()
+    assert a is b  # (read once while the file is unchanged)
+    fresh = TruckParameters()
+    assert list(a.keys()) == list(fresh.keys())
+    assert all(repr(a[k]) == repr(fresh[k]) for k in fresh.keys())
