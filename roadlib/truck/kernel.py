@@ -63,7 +63,8 @@ def sparse_bundle(matrices):
     column at a time into the product, so every row receives the same terms
     in the same (column) order as the dense row-by-row loop (the zeros it
     skips add exact zeros), while the rows' sums are independent of each
-    other instead of one chain of additions a row (3x faster).
+    other instead of one chain of additions a row (the four large products
+    of a step: 5.1 -> 2.8 us).
     """
     data, indices, indptr, first = [], [], [0], [0]
     for A in matrices:

@@ -1420,7 +1420,8 @@ def _stop_terms(f, q, v=None, vm=None):
     loss = None if v is None else np.zeros(len(q))
     if engaged.any():
         d = d[engaged]
-        force, elastic, sign, excess = f.stop_forces(d, stops.times_transpose(v[engaged]) if v is not None else 0 * d)
+        rate = stops.times_transpose(v[engaged]) if v is not None else np.zeros_like(d)  # (energy: no rate)
+        force, elastic, sign, excess = f.stop_forces(d, rate)
         energy[engaged] = f.stop_energy(excess)
         if v is not None:
             loss[engaged] = ((force - elastic) * sign * stops.times_transpose(vm[engaged])).sum(axis=1)
