@@ -152,7 +152,6 @@ def test_end_stop_terms_on_the_engaged_rows_equal_those_on_every_row(params):
     assert np.abs(loss_all).max() > 0 and energy_all.max() > 0
     np.testing.assert_allclose(loss, loss_all, rtol=1e-12, atol=1e-12 * np.abs(loss_all).max())
     np.testing.assert_allclose(energy, energy_all, rtol=1e-12, atol=0)
-    np.testing.assert_allclose(_stop_terms(f, q)[1], energy_all, rtol=1e-12, atol=0)
 
 
 def test_point_tyre_powers_equal_the_formulas_written_with_numpy(params):

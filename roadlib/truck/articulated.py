@@ -44,7 +44,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from .kinematics import PRISMATIC, REVOLUTE
+from .kinematics import PRISMATIC, REVOLUTE, _zyx_rotation
 
 
 def spatial_inertias(tree):
@@ -238,13 +238,8 @@ def aba(q, v, tau, out, joints, placement, inertias, leaf, gravity, F, V, IA, sm
             t0 += placement[i, ax] * q[j]
             t1 += placement[i, 3 + ax] * q[j]
             t2 += placement[i, 6 + ax] * q[j]
-        else:  # Rz(q0) Ry(q1) Rx(q2)
-            cz, sz = np.cos(q[j]), np.sin(q[j])
-            cy, sy = np.cos(q[j + 1]), np.sin(q[j + 1])
-            cx, sx = np.cos(q[j + 2]), np.sin(q[j + 2])
-            W[2, 0, 0], W[2, 0, 1], W[2, 0, 2] = cz * cy, cz * sy * sx - sz * cx, cz * sy * cx + sz * sx
-            W[2, 1, 0], W[2, 1, 1], W[2, 1, 2] = sz * cy, sz * sy * sx + cz * cx, sz * sy * cx - cz * sx
-            W[2, 2, 0], W[2, 2, 1], W[2, 2, 2] = -sy, cy * sx, cy * cx
+        else:  # Rz(q0) Ry(q1) Rx(q2) into W[2]'s first 3x3 block (the other three its scratch)
+            _zyx_rotation(q[j], q[j + 1], q[j + 2], W[2, 0:3, 0:3], W[2, 3:6, 0:3], W[2, 0:3, 3:6], W[2, 3:6, 3:6])
             for r in range(3):
                 for e in range(3):
                     F[i, 3 * r + e] = (placement[i, 3 * r] * W[2, 0, e] + placement[i, 3 * r + 1] * W[2, 1, e]

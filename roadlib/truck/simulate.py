@@ -1372,14 +1372,15 @@ def _ring_terms(f, road, dt, pos, gv, gm, ux, ring_h):
     return out
 
 
-def _powers(tm, f, dt, q, v, vm, gv, gm, fz, ux, uy, torque, clip, delta, slope, ring=None):
+def _powers(tm, f, dt, v, vm, gv, gm, fz, ux, uy, torque, clip, delta, slope, stop_loss, ring=None):
     """Per-step powers, W: forces at the step's (q, v) times the mid-step velocity ``vm``.
 
     ``vm`` is the mean of the leapfrog velocities before and after the step,
     so that the work of every generalised force adds up to the kinetic
     energy change of the state velocities (exact for a constant mass matrix).
     ``gv``, ``gm``: the force rows times ``v`` and ``vm``; ``delta`` and
-    ``slope`` (point tyre) or ``ring`` (:func:`_ring_terms`).
+    ``slope`` (point tyre) or ``ring`` (:func:`_ring_terms`); ``stop_loss``:
+    the end stops' damping power (:func:`_stop_terms`).
     """
     n = f.n
     drag = f.drag_coef * v[:, 0] * np.abs(v[:, 0])
@@ -1395,7 +1396,6 @@ def _powers(tm, f, dt, q, v, vm, gv, gm, fz, ux, uy, torque, clip, delta, slope,
         out["rolling"] = ring[:, 3]
         out["parasitic"] = f.f_par * (np.sign(gv[:, i + 2:]) * gm[:, i + 2:]).sum(axis=1)
     out["suspension_damping"] = f.sparse("damping_suspension").bilinear(v, vm)
-    stop_loss, _ = _stop_terms(f, q, v, vm)
     out["mount_damping"] = f.sparse("damping_mounts").bilinear(v, vm) + stop_loss
     if ring is None:
         out["tyre_damping"] = tyres["tyre_damping"]
@@ -1406,9 +1406,9 @@ def _powers(tm, f, dt, q, v, vm, gv, gm, fz, ux, uy, torque, clip, delta, slope,
     return out
 
 
-def _stop_terms(f, q, v=None, vm=None):
-    """End stops per sample: the power of their damping at the mid-step velocity ``vm`` (W; None
-    without ``v`` and ``vm``) and their elastic energy (J).
+def _stop_terms(f, q, v, vm):
+    """End stops per sample: the power of their damping at the mid-step velocity ``vm`` (W) and their
+    elastic energy (J).
 
     Evaluated on the samples with a stop engaged only: elsewhere both are zero
     (the bump-stop curve starts at (0, 0), ``TruckParameters`` checks it).
@@ -1417,14 +1417,11 @@ def _stop_terms(f, q, v=None, vm=None):
     d = stops.times_transpose(q) - f.d_stop
     engaged = (np.abs(d) > f.gap).any(axis=1)
     energy = np.zeros(len(q))
-    loss = None if v is None else np.zeros(len(q))
+    loss = np.zeros(len(q))
     if engaged.any():
-        d = d[engaged]
-        rate = stops.times_transpose(v[engaged]) if v is not None else np.zeros_like(d)  # (energy: no rate)
-        force, elastic, sign, excess = f.stop_forces(d, rate)
+        force, elastic, sign, excess = f.stop_forces(d[engaged], stops.times_transpose(v[engaged]))
         energy[engaged] = f.stop_energy(excess)
-        if v is not None:
-            loss[engaged] = ((force - elastic) * sign * stops.times_transpose(vm[engaged])).sum(axis=1)
+        loss[engaged] = ((force - elastic) * sign * stops.times_transpose(vm[engaged])).sum(axis=1)
     return loss, energy
 
 
@@ -1511,8 +1508,9 @@ def _assemble_result(tm, f, road, ss, profile, speed_kmh, dt, N, q_h, v_h, a_h, 
             ring = _ring_terms(f, road, dt, pos, gv, gm, ux_h[:N], ring)
     if ring is not None:
         delta = slope = None  # (the ring's terms replace the point tyre's)
-    for nm, value in _powers(tm, f, dt, q, v, v_mid, gv, gm, fz_h[:N], ux_h[:N], uy_h[:N], total_torque,
-                             clip_h[:N] / every, delta, slope, ring).items():
+    stop_loss, pe_stop = _stop_terms(f, q, v, v_mid)
+    for nm, value in _powers(tm, f, dt, v, v_mid, gv, gm, fz_h[:N], ux_h[:N], uy_h[:N], total_torque,
+                             clip_h[:N] / every, delta, slope, stop_loss, ring).items():
         sig[f"power_{nm}"] = value
     # energies
     model = tm.model
@@ -1541,7 +1539,6 @@ def _assemble_result(tm, f, road, ss, profile, speed_kmh, dt, N, q_h, v_h, a_h, 
     dqd = q - tm.q_design
     pe_s = 0.5 * f.sparse("stiffness").bilinear(dqd, dqd) - dqd @ tm.preload
     pe_s -= 0.5 * np.einsum("ij,ij->i", dq @ f.geometric, dq)
-    _, pe_stop = _stop_terms(f, q)
     if ring is None:
         pe_t = 0.5 * f.k * (np.maximum(delta, 0.0) ** 2).sum(axis=1)
     else:
